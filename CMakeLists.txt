@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(ballast VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# -O2 -g keeps asserts out of the hot kernels but leaves symbols for profiling.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+
+option(BALLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BALLAST_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
+include(BallastWarnings)
+
+# Dependencies: all from Debian 12 packages (scripts/setup.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(assimp 5.2 REQUIRED)
+find_package(Voro REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Catch2 2.13 REQUIRED)
+if(BALLAST_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(libshape)
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)
+if(BALLAST_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

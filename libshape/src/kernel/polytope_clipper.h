@@ -1,0 +1,70 @@
+// PolytopeClipper: a small convex polytope that is cut by planes in place. The one engine behind
+// half-space intersection, cutting a rock in two, and the overlap of two rocks.
+//
+// The polytope is a set of faces, each a loop of vertex indices (counter-clockwise seen from outside)
+// carrying a label (which plane made it) and, per edge, the label of the face across that edge. Labels
+// let the caller find which input plane each face came from and which edges separate a face of one
+// body from a face of the other (the surface-crossing segments of the contact law).
+// Vertices within `eps` of a cutting plane count as lying on it, so coplanar faces, shared vertices
+// and touching bodies produce no slivers. Buffers are reused: after warm-up a clip allocates nothing.
+#pragma once
+#include <climits>
+#include <vector>
+
+#include "ballast/shape/convex_polyhedron.h"
+
+namespace ballast::detail {
+
+class PolytopeClipper {
+ public:
+  static constexpr int kUnknownLabel = INT_MIN;
+
+  // The axis-aligned box [lo, hi]; its faces get labels -1 (−x), -2 (+x), -3 (−y), -4 (+y), -5 (−z), -6 (+z).
+  void set_box(const Vec3& lo, const Vec3& hi);
+  // A copy of the polyhedron; face f gets label f.
+  void set_polyhedron(const ConvexPolyhedron& p);
+
+  // Keeps the part with n·x - d <= 0 (n need not be unit; eps is in the units of n·x - d).
+  // The new face gets `label`. Returns false when nothing with volume is left (the polytope is emptied).
+  bool clip(const Vec3& n, double d, int label, double eps);
+
+  bool empty() const { return face_label_.empty(); }
+  int num_faces() const { return static_cast<int>(face_label_.size()); }
+  int face_label(int f) const { return face_label_[f]; }
+  int loop_begin(int f) const { return face_start_[f]; }
+  int loop_end(int f) const { return face_start_[f + 1]; }
+  int loop_vertex(int k) const { return loop_vertex_[k]; }
+  int loop_neighbour(int k) const { return loop_neighbour_[k]; }  // label of the face across edge k -> k+1
+  const std::vector<Vec3>& positions() const { return pos_; }
+  // True when some face is still labelled in [lo, hi] (used to detect unbounded half-space sets).
+  bool has_label_in(int lo, int hi) const;
+
+  // Exact volume and centroid of the current polytope (fan triangulation of each face).
+  void volume_and_centroid(double& volume, Vec3& centroid) const;
+
+  // The current polytope as vertex list and face loops (labels in face_labels).
+  void extract(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces, std::vector<int>& face_labels) const;
+
+ private:
+  int keep_vertex(int v);
+  int cut_vertex(int a, int b);
+  bool close_cap(int label);
+
+  // current polytope
+  std::vector<Vec3> pos_;
+  std::vector<int> face_start_{0}, face_label_, loop_vertex_, loop_neighbour_;
+  // the next one, built by clip() and then swapped in
+  std::vector<Vec3> npos_;
+  std::vector<int> nface_start_, nface_label_, nloop_vertex_, nloop_neighbour_;
+  // scratch
+  std::vector<double> dist_;
+  std::vector<signed char> side_;
+  std::vector<int> remap_;
+  struct EdgeCut { int a, b, v; };
+  std::vector<EdgeCut> edge_cuts_;
+  struct CapEdge { int from, to, neighbour; };
+  std::vector<CapEdge> cap_;
+  std::vector<int> removed_labels_;
+};
+
+}  // namespace ballast::detail

@@ -1,0 +1,17 @@
+# Catch2 v2 tests, one executable per library, discovered into CTest with labels from their tags.
+include(Catch)
+file(GLOB_RECURSE SHAPE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libshape/*.cpp)
+add_executable(test_shape ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${SHAPE_TESTS})
+target_link_libraries(test_shape PRIVATE ballast::shape Catch2::Catch2)
+target_compile_definitions(test_shape PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+ballast_target_defaults(test_shape)
+catch_discover_tests(test_shape PROPERTIES LABELS unit)
+
+# End-to-end tests of the command line (shell scripts driving build/bin/ballast).
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ballast> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES LABELS e2e)
+endforeach()

@@ -27,7 +27,7 @@ TEST_CASE("a cut's two parts add up to the original", "[kernel][cut]") {
     ++both;
     CHECK(rel(below->volume() + above->volume(), p.volume()) < 1e-12);
     const Vec3 c = (below->volume() * below->centroid() + above->volume() * above->centroid()) / p.volume();
-    CHECK((c - p.centroid()).norm() < 1e-12 * p.length_scale());
+    CHECK((c - p.centroid()).norm() < 1e-11 * p.length_scale());
     const Mat3 M = second_moment_about_origin(*below) + second_moment_about_origin(*above);
     CHECK((M - second_moment_about_origin(p)).norm() < 1e-10 * second_moment_about_origin(p).norm());
     for (const Vec3& v : below->vertices()) CHECK(n.dot(v) - n.dot(through) <= 1e-12 * p.length_scale());

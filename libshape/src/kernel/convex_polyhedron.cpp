@@ -162,7 +162,18 @@ void canonicalise(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& fa
         cur = it->second;
         if (cur == b[0].first) { closed = true; break; }
       }
-      if (!closed || loop.size() != b.size()) {  // a group with holes or pinches: keep its faces as they were
+      // A chain of nearly coplanar faces can bend further than tol: merge only if the whole group
+      // lies within tol of the merged polygon's plane.
+      bool flat = closed && loop.size() == b.size();
+      if (flat) {
+        const Vec3 n = newell(vertices, loop).normalized();
+        double d = 0.0;
+        for (int v : loop) d += n.dot(vertices[v]);
+        d /= static_cast<double>(loop.size());
+        for (int g : members[f])
+          for (int v : faces[g]) flat = flat && std::abs(n.dot(vertices[v]) - d) <= tol;
+      }
+      if (!flat) {  // a group with holes, pinches or too much bend: keep its faces as they were
         for (int g : members[f]) out.push_back(faces[g]);
       } else {
         out.push_back(std::move(loop));
@@ -266,6 +277,28 @@ ConvexPolyhedron ConvexPolyhedron::from_clipped(std::vector<Vec3> vertices, std:
 
 void ConvexPolyhedron::finish(bool validate, bool keep_planes) {
   const int nf = static_cast<int>(face_start_.size()) - 1;
+  {
+    const int nv = static_cast<int>(vertices_.size());
+    std::vector<DirectedEdge> edges;
+    edges.reserve(face_indices_.size());
+    for (int f = 0; f < nf; ++f)
+      for (int k = face_start_[f]; k < face_start_[f + 1]; ++k)
+        edges.push_back({edge_key(face_indices_[k], face_indices_[k + 1 < face_start_[f + 1] ? k + 1 : face_start_[f]], nv), f});
+    std::sort(edges.begin(), edges.end());
+    face_neighbours_.resize(face_indices_.size());
+    for (int f = 0; f < nf; ++f)
+      for (int k = face_start_[f]; k < face_start_[f + 1]; ++k) {
+        const int u = face_indices_[k], v = face_indices_[k + 1 < face_start_[f + 1] ? k + 1 : face_start_[f]];
+        face_neighbours_[k] = find_face(edges, edge_key(v, u, nv));
+      }
+    vertex_face_start_.assign(nv + 1, 0);
+    for (int v : face_indices_) ++vertex_face_start_[v + 1];
+    for (int v = 0; v < nv; ++v) vertex_face_start_[v + 1] += vertex_face_start_[v];
+    vertex_faces_.resize(face_indices_.size());
+    std::vector<int> fill(vertex_face_start_.begin(), vertex_face_start_.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int k = face_start_[f]; k < face_start_[f + 1]; ++k) vertex_faces_[fill[face_indices_[k]]++] = f;
+  }
   bounds_ = Aabb{};
   for (const auto& v : vertices_) bounds_.extend(v);
   const double scale = bounds_.diagonal();
@@ -377,7 +410,7 @@ ConvexPolyhedron ConvexPolyhedron::transformed(const Mat3& rotation, const Vec3&
   if ((rotation.transpose() * rotation - Mat3::Identity()).norm() > 1e-9 || rotation.determinant() < 0)
     throw GeometryError("transform is not a rotation (R^T R != I or det R < 0)");
   ConvexPolyhedron p = *this;
-  for (auto& v : p.vertices_) v = rotation * v + translation;
+  for (auto& v : p.vertices_) v = rotation * v + translation;  // topology, and so neighbours, unchanged
   for (auto& pl : p.planes_) {
     pl.n = rotation * pl.n;
     pl.d += pl.n.dot(translation);

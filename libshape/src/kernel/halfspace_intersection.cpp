@@ -1,7 +1,7 @@
 // ConvexPolyhedron::from_halfspaces: clip a box by every plane, twice. The first box is huge (a
 // million times the planes' distance from the origin) and tells bounded from unbounded; the second is
 // the first result's bounding box, slightly enlarged, so the final vertices carry full precision.
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "ballast/shape/convex_polyhedron.h"
@@ -65,9 +65,10 @@ ConvexPolyhedron ConvexPolyhedron::from_halfspaces(std::span<const Plane> input)
   }
   for (size_t v = 0; v < vertices.size(); ++v) {
     if (degree[v] < 3) continue;
-    Eigen::JacobiSVD<Mat3> svd(normal_eq[v], Eigen::ComputeFullU | Eigen::ComputeFullV);
-    if (svd.singularValues()(2) < 1e-6 * svd.singularValues()(0)) continue;  // planes nearly parallel
-    const Vec3 x = svd.solve(rhs[v]);
+    Eigen::SelfAdjointEigenSolver<Mat3> eig(normal_eq[v]);
+    const Vec3 ev = eig.eigenvalues();  // ascending
+    if (!(ev(0) > 1e-6 * ev(2))) continue;  // planes nearly parallel: keep the clipped position
+    const Vec3 x = eig.eigenvectors() * ((eig.eigenvectors().transpose() * rhs[v]).cwiseQuotient(ev));
     if ((x - vertices[v]).norm() < 1e-9 * size) vertices[v] = x;
   }
   std::vector<Plane> face_planes;

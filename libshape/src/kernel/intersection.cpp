@@ -1,21 +1,13 @@
-// Overlap of two convex polyhedra (see intersection.h). Why skipping planes is exact: a plane whose
-// half-space strictly contains the clipping box, or the whole other body, cannot touch A ∩ B; and if
-// a set of such planes is dropped from both bodies at once, the first point of A' ∩ B' outside a
-// dropped plane would lie in A ∩ B on that plane, which strict containment rules out.
+// Overlap of two convex polyhedra (see intersection.h): S ∩ O = S clipped by every plane of O.
 #include "ballast/shape/intersection.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 #include "kernel/polytope_clipper.h"
 
 namespace ballast {
 namespace {
-
-// Largest value of n·x over the box: the corner the normal points to.
-inline double box_support(const Vec3& n, const Vec3& lo, const Vec3& hi) {
-  return (n.x() > 0 ? n.x() * hi.x() : n.x() * lo.x()) + (n.y() > 0 ? n.y() * hi.y() : n.y() * lo.y()) +
-         (n.z() > 0 ? n.z() * hi.z() : n.z() * lo.z());
-}
 
 // True when every vertex lies on or outside the plane: the plane separates the bodies.
 inline bool all_outside(const Plane& p, std::span<const Vec3> vertices, double eps) {
@@ -23,6 +15,8 @@ inline bool all_outside(const Plane& p, std::span<const Vec3> vertices, double e
     if (p.n.dot(v) - p.d < -eps) return false;
   return true;
 }
+
+inline Vec3 centre_of(const PolyhedronView& p) { return 0.5 * (p.bounds.lo + p.bounds.hi); }
 
 const Plane& plane_of(const PolyhedronView& a, const PolyhedronView& b, int index) {
   const int na = static_cast<int>(a.planes.size());
@@ -48,19 +42,50 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
     }
   }
 
-  const double margin = 1e-6 * scale;
-  const Vec3 lo = a.bounds.lo.cwiseMax(b.bounds.lo) - Vec3::Constant(margin);
-  const Vec3 hi = a.bounds.hi.cwiseMin(b.bounds.hi) + Vec3::Constant(margin);
-  thread_local detail::PolytopeClipper clipper;
-  clipper.set_box(lo, hi);
+  // S is clipped by the planes of O. Plane labels: A's faces 0..na-1, B's na..na+nb-1.
+  const bool start_a = a.vertices.size() <= b.vertices.size();
+  const PolyhedronView& S = start_a ? a : b;
+  const PolyhedronView& O = start_a ? b : a;
+  const int s_offset = start_a ? 0 : na, o_offset = start_a ? na : 0;
+  const Vec3 u = centre_of(O) - centre_of(S);
 
-  for (int i = 0; i < na + nb; ++i) {
-    const Plane& p = plane_of(a, b, i);
-    if (box_support(p.n, lo, hi) - p.d < -eps) continue;  // the whole box is inside this plane
-    if (!clipper.clip(p.n, p.d, i, eps)) {
-      if (all_outside(p, i < na ? b.vertices : a.vertices, eps)) out.separating_plane = i;
-      return false;
+  // The faces of S turned most towards O are the likeliest separating planes: try the best two.
+  {
+    int best0 = -1, best1 = -1;
+    double k0 = -2.0, k1 = -2.0;
+    for (int i = 0; i < static_cast<int>(S.planes.size()); ++i) {
+      const double k = S.planes[i].n.dot(u);
+      if (k > k0) { best1 = best0; k1 = k0; best0 = i; k0 = k; }
+      else if (k > k1) { best1 = i; k1 = k; }
     }
+    for (int i : {best0, best1})
+      if (i >= 0 && all_outside(S.planes[i], O.vertices, eps)) {
+        out.separating_plane = i + s_offset;
+        return false;
+      }
+  }
+
+  // The plane of O turned most towards S cuts first, visiting only the part of S beyond it; the
+  // rest then clip that small piece, and most miss its bounding box.
+  int first = 0;
+  double first_key = 2.0;
+  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
+    const double k = O.planes[j].n.dot(u);
+    if (k < first_key) { first_key = k; first = j; }
+  }
+  thread_local detail::PolytopeClipper clipper;
+  auto emptied_by = [&](int j) {
+    if (all_outside(O.planes[j], S.vertices, eps)) out.separating_plane = j + o_offset;
+    return false;
+  };
+  if (!clipper.set_clipped_polyhedron(S.vertices, S.face_start, S.face_indices, S.face_neighbours, S.vertex_face_start,
+                                      S.vertex_faces, s_offset, S.bounds, O.planes[first].n, O.planes[first].d,
+                                      first + o_offset, eps))
+    return emptied_by(first);
+  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
+    if (j == first) continue;
+    const Plane& p = O.planes[j];
+    if (!clipper.clip(p.n, p.d, j + o_offset, eps)) return emptied_by(j);
   }
   double volume;
   Vec3 centroid;

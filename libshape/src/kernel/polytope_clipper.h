@@ -21,8 +21,21 @@ class PolytopeClipper {
 
   // The axis-aligned box [lo, hi]; its faces get labels -1 (−x), -2 (+x), -3 (−y), -4 (+y), -5 (−z), -6 (+z).
   void set_box(const Vec3& lo, const Vec3& hi);
-  // A copy of the polyhedron; face f gets label f.
-  void set_polyhedron(const ConvexPolyhedron& p);
+  // Recomputes the box around the vertices (after a cut).
+  void update_bounds();
+  // A copy of the polyhedron; face f gets label f + label_offset.
+  void set_polyhedron(const ConvexPolyhedron& p) {
+    set_polyhedron(p.vertices(), p.face_start(), p.face_indices(), p.face_neighbours(), 0, p.bounds());
+  }
+  void set_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start, std::span<const int> face_indices,
+                      std::span<const int> face_neighbours, int label_offset, const Aabb& bounds);
+
+  // set_polyhedron followed by clip, in time proportional to what is kept: only the faces around
+  // vertices strictly inside the plane are visited (vertex_faces: the faces around each vertex).
+  bool set_clipped_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start,
+                              std::span<const int> face_indices, std::span<const int> face_neighbours,
+                              std::span<const int> vertex_face_start, std::span<const int> vertex_faces,
+                              int label_offset, const Aabb& bounds, const Vec3& n, double d, int label, double eps);
 
   // Keeps the part with n·x - d <= 0 (n need not be unit; eps is in the units of n·x - d).
   // The new face gets `label`. Returns false when nothing with volume is left (the polytope is emptied).
@@ -46,12 +59,12 @@ class PolytopeClipper {
   void extract(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces, std::vector<int>& face_labels) const;
 
  private:
-  int keep_vertex(int v);
   int cut_vertex(int a, int b);
   bool close_cap(int label);
 
-  // current polytope
+  // current polytope, and a box around its vertices
   std::vector<Vec3> pos_;
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
   std::vector<int> face_start_{0}, face_label_, loop_vertex_, loop_neighbour_;
   // the next one, built by clip() and then swapped in
   std::vector<Vec3> npos_;
@@ -60,11 +73,15 @@ class PolytopeClipper {
   std::vector<double> dist_;
   std::vector<signed char> side_;
   std::vector<int> remap_;
+  int n_new_ = 0;
   struct EdgeCut { int a, b, v; };
   std::vector<EdgeCut> edge_cuts_;
   struct CapEdge { int from, to, neighbour; };
   std::vector<CapEdge> cap_;
   std::vector<int> removed_labels_;
+  std::vector<int> on_edges_;
+  std::vector<int> marked_faces_;
+  std::vector<char> face_mark_;
 };
 
 }  // namespace ballast::detail

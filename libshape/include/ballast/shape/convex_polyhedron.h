@@ -55,6 +55,11 @@ class ConvexPolyhedron {
   const std::vector<Plane>& planes() const { return planes_; }
   const std::vector<int>& face_start() const { return face_start_; }
   const std::vector<int>& face_indices() const { return face_indices_; }
+  // Per entry of face_indices(): the face across the edge from that vertex to the next in its loop.
+  const std::vector<int>& face_neighbours() const { return face_neighbours_; }
+  // The faces around each vertex: vertex_faces()[vertex_face_start()[v] .. vertex_face_start()[v+1]).
+  const std::vector<int>& vertex_face_start() const { return vertex_face_start_; }
+  const std::vector<int>& vertex_faces() const { return vertex_faces_; }
   std::vector<std::vector<int>> faces() const;
   double face_area(int f) const;
   const Aabb& bounds() const { return bounds_; }
@@ -103,6 +108,8 @@ class ConvexPolyhedron {
   std::vector<Vec3> vertices_;
   std::vector<int> face_start_{0};
   std::vector<int> face_indices_;
+  std::vector<int> face_neighbours_;
+  std::vector<int> vertex_face_start_, vertex_faces_;
   std::vector<Plane> planes_;
   Aabb bounds_;
   MassProperties mass_;

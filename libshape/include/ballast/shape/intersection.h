@@ -1,8 +1,8 @@
 // Overlap of two convex polyhedra: the hot kernel of the DEM contact law.
 //
-// The overlap A ∩ B is built by clipping a box (the intersection of the two bounding boxes, enlarged)
-// by the face planes of A and B that can cut it; planes whose half-space contains the whole box, or
-// the whole other body, are skipped (this is exact: see docs/kernel.md). The result gives the overlap
+// The overlap A ∩ B is built by clipping the body with fewer vertices by the face planes of the other,
+// those facing it first: for a small overlap the first cut already leaves a small piece, and most
+// later planes leave it untouched (a cheap test of its few vertices). The result gives the overlap
 // volume and centroid, and the segments where the two surfaces cross (the edges of the overlap that
 // separate a face of A from a face of B), to which the contact normal is fitted.
 #pragma once
@@ -12,13 +12,19 @@
 
 namespace ballast {
 
-// A read-only view of a convex polyhedron placed in the common frame: its vertices, outward face
-// planes and bounding box. The DEM keeps these per body per step so no polyhedron is copied.
+// A read-only view of a convex polyhedron placed in the common frame: vertices, outward face planes
+// and bounding box (which move with the body), and the face loops with their neighbours (which do
+// not). The DEM keeps the moving parts per body per step, so no polyhedron is copied.
 struct PolyhedronView {
   std::span<const Vec3> vertices;
   std::span<const Plane> planes;
   Aabb bounds;
-  static PolyhedronView of(const ConvexPolyhedron& p) { return {p.vertices(), p.planes(), p.bounds()}; }
+  std::span<const int> face_start, face_indices, face_neighbours;
+  std::span<const int> vertex_face_start, vertex_faces;
+  static PolyhedronView of(const ConvexPolyhedron& p) {
+    return {p.vertices(),     p.planes(),          p.bounds(),         p.face_start(),
+            p.face_indices(), p.face_neighbours(), p.vertex_face_start(), p.vertex_faces()};
+  }
 };
 
 struct CrossingSegment {

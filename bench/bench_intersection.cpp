@@ -1,0 +1,120 @@
+// The DEM's hot kernel: overlap of two ballast rocks (14-30 faces, 22-32 mm), overlapping by 0.1-5 %
+// of the smaller volume, and rejection of near pairs whose bounding boxes overlap but bodies do not.
+// Run: build/bin/bench_intersection --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "ballast/shape/intersection.h"
+#include "ballast/shape/random_shapes.h"
+
+using namespace ballast;
+
+namespace {
+
+struct Pair {
+  ConvexPolyhedron a, b;
+};
+
+ConvexPolyhedron rock(Rng& rng) {
+  const int faces = 14 + static_cast<int>(uniform01(rng) * 17);
+  const double size = 0.011 + 0.005 * uniform01(rng);  // inradius scale: 22-32 mm rocks
+  const Vec3 axes(1.0, 0.75 + 0.25 * uniform01(rng), 0.55 + 0.3 * uniform01(rng));
+  auto p = random_tangent_polyhedron(rng, faces, axes * size);
+  return p.transformed(random_rotation(rng).toRotationMatrix(), Vec3::Zero());
+}
+
+double overlap_volume(const ConvexPolyhedron& a, const ConvexPolyhedron& b) {
+  Overlap o;
+  intersect(PolyhedronView::of(a), PolyhedronView::of(b), o);
+  return o.volume;
+}
+
+// Distance along `dir` at which B (centred there) overlaps A by `target` (bisection).
+double distance_for(const ConvexPolyhedron& a, const ConvexPolyhedron& b0, const Vec3& dir, double target) {
+  double lo = 0.0, hi = 0.2;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (overlap_volume(a, b0.translated(mid * dir)) > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<Pair> make_pairs(bool overlapping) {
+  Rng rng(overlapping ? 2026 : 2027);
+  std::vector<Pair> pairs;
+  while (pairs.size() < 512) {
+    auto a = rock(rng);
+    auto b = rock(rng);
+    a = a.translated(-a.centroid());
+    b = b.translated(-b.centroid());
+    const Vec3 dir = random_unit_vector(rng);
+    const double vmin = std::min(a.volume(), b.volume());
+    if (overlapping) {
+      const double frac = 0.001 + 0.049 * uniform01(rng);
+      pairs.push_back({a, b.translated(distance_for(a, b, dir, frac * vmin) * dir)});
+    } else {
+      const double touch = distance_for(a, b, dir, 1e-12 * vmin);
+      auto bb = b.translated(touch * (1.005 + 0.045 * uniform01(rng)) * dir);
+      if (a.bounds().overlaps(bb.bounds()) && overlap_volume(a, bb) == 0.0) pairs.push_back({a, bb});
+    }
+  }
+  return pairs;
+}
+
+void BM_OverlappingPair(benchmark::State& state) {
+  static const auto pairs = make_pairs(true);
+  Overlap o;
+  size_t i = 0;
+  double faces = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[i++ & 511];
+    intersect(PolyhedronView::of(p.a), PolyhedronView::of(p.b), o);
+    benchmark::DoNotOptimize(o.volume);
+    faces += o.crossings.size();
+  }
+  state.counters["crossings_per_pair"] = faces / state.iterations();
+}
+BENCHMARK(BM_OverlappingPair);
+
+void BM_OverlappingPairWithNormal(benchmark::State& state) {
+  static const auto pairs = make_pairs(true);
+  Overlap o;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[i++ & 511];
+    intersect(PolyhedronView::of(p.a), PolyhedronView::of(p.b), o);
+    benchmark::DoNotOptimize(fit_contact_normal(o.crossings, p.b.centroid() - p.a.centroid()));
+  }
+}
+BENCHMARK(BM_OverlappingPairWithNormal);
+
+void BM_RejectNearPairCold(benchmark::State& state) {
+  static const auto pairs = make_pairs(false);
+  Overlap o;
+  size_t i = 0;
+  for (auto _ : state) {
+    const Pair& p = pairs[i++ & 511];
+    benchmark::DoNotOptimize(intersect(PolyhedronView::of(p.a), PolyhedronView::of(p.b), o));
+  }
+}
+BENCHMARK(BM_RejectNearPairCold);
+
+// Temporal coherence: the separating plane found on the previous step is tried first.
+void BM_RejectNearPairWithHint(benchmark::State& state) {
+  static const auto pairs = make_pairs(false);
+  std::vector<IntersectionHint> hints(pairs.size());
+  Overlap o;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    intersect(PolyhedronView::of(pairs[k].a), PolyhedronView::of(pairs[k].b), o);
+    hints[k].separating_plane = o.separating_plane;
+  }
+  size_t i = 0;
+  for (auto _ : state) {
+    const size_t k = i++ & 511;
+    benchmark::DoNotOptimize(intersect(PolyhedronView::of(pairs[k].a), PolyhedronView::of(pairs[k].b), o, hints[k]));
+  }
+}
+BENCHMARK(BM_RejectNearPairWithHint);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,11 @@
+// The subcommands of `ballast`, one file each in commands/. main.cpp's table lists them.
+#pragma once
+#include "cli.h"
+
+namespace ballast::cli {
+
+extern const Command kInfo;
+extern const Command kExport;
+// (add new commands here, one line each, and to kCommands in main.cpp)
+
+}  // namespace ballast::cli

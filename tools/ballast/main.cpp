@@ -1,0 +1,71 @@
+// `ballast`: one executable, git-style subcommands. Every failure is one line on stderr and a
+// non-zero exit code: 2 for bad usage or input, 1 for a failure while working.
+#include <cstring>
+#include <iostream>
+
+#include "commands.h"
+#include "ballast/shape/io/io_error.h"
+#include "ballast/shape/types.h"
+
+namespace {
+
+using ballast::cli::Command;
+
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport};
+
+void print_overview(std::ostream& os) {
+  os << "ballast " << BALLAST_VERSION
+     << ": scanned and generated ballast rocks as convex polyhedra, and the DEM tests that use them.\n\n"
+        "usage: ballast <command> [options]    ballast <command> --help    ballast --version\n\ncommands:\n";
+  for (const Command* c : kCommands) {
+    os << "  " << c->name;
+    for (size_t i = std::strlen(c->name); i < 10; ++i) os << ' ';
+    os << c->summary << "\n";
+  }
+  os << "\nUnits are SI (metres, kilograms, seconds, newtons) unless an option says otherwise.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_overview(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_overview(std::cout);
+    return 0;
+  }
+  if (name == "--version" || name == "version") {
+    std::cout << "ballast " << BALLAST_VERSION << "\n";
+    return 0;
+  }
+  const Command* command = nullptr;
+  for (const Command* c : kCommands)
+    if (name == c->name) command = c;
+  if (!command) {
+    std::cerr << "ballast: unknown command '" << name << "' (see ballast --help)\n";
+    return 2;
+  }
+  try {
+    ballast::cli::Args args(std::vector<std::string>(argv + 2, argv + argc), command->flags);
+    if (args.help_requested()) {
+      std::cout << command->usage;
+      return 0;
+    }
+    return command->run(args);
+  } catch (const ballast::cli::CliError& e) {
+    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const ballast::io::IoError& e) {
+    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const ballast::GeometryError& e) {
+    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}

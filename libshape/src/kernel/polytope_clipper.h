@@ -6,9 +6,11 @@
 // let the caller find which input plane each face came from and which edges separate a face of one
 // body from a face of the other (the surface-crossing segments of the contact law).
 // Vertices within `eps` of a cutting plane count as lying on it, so coplanar faces, shared vertices
-// and touching bodies produce no slivers. Buffers are reused: after warm-up a clip allocates nothing.
+// and touching bodies produce no slivers. Two buffer sets are swapped between clips and only ever
+// grow: after warm-up a clip allocates nothing and initialises nothing it does not write.
 #pragma once
 #include <climits>
+#include <span>
 #include <vector>
 
 #include "ballast/shape/convex_polyhedron.h"
@@ -21,15 +23,12 @@ class PolytopeClipper {
 
   // The axis-aligned box [lo, hi]; its faces get labels -1 (−x), -2 (+x), -3 (−y), -4 (+y), -5 (−z), -6 (+z).
   void set_box(const Vec3& lo, const Vec3& hi);
-  // Recomputes the box around the vertices (after a cut).
-  void update_bounds();
   // A copy of the polyhedron; face f gets label f + label_offset.
   void set_polyhedron(const ConvexPolyhedron& p) {
     set_polyhedron(p.vertices(), p.face_start(), p.face_indices(), p.face_neighbours(), 0, p.bounds());
   }
   void set_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start, std::span<const int> face_indices,
                       std::span<const int> face_neighbours, int label_offset, const Aabb& bounds);
-
   // set_polyhedron followed by clip, in time proportional to what is kept: only the faces around
   // vertices strictly inside the plane are visited (vertex_faces: the faces around each vertex).
   bool set_clipped_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start,
@@ -41,14 +40,14 @@ class PolytopeClipper {
   // The new face gets `label`. Returns false when nothing with volume is left (the polytope is emptied).
   bool clip(const Vec3& n, double d, int label, double eps);
 
-  bool empty() const { return face_label_.empty(); }
-  int num_faces() const { return static_cast<int>(face_label_.size()); }
-  int face_label(int f) const { return face_label_[f]; }
-  int loop_begin(int f) const { return face_start_[f]; }
-  int loop_end(int f) const { return face_start_[f + 1]; }
-  int loop_vertex(int k) const { return loop_vertex_[k]; }
-  int loop_neighbour(int k) const { return loop_neighbour_[k]; }  // label of the face across edge k -> k+1
-  const std::vector<Vec3>& positions() const { return pos_; }
+  bool empty() const { return cur_->nf == 0; }
+  int num_faces() const { return cur_->nf; }
+  int face_label(int f) const { return cur_->face_label[f]; }
+  int loop_begin(int f) const { return cur_->face_start[f]; }
+  int loop_end(int f) const { return cur_->face_start[f + 1]; }
+  int loop_vertex(int k) const { return cur_->loop_vertex[k]; }
+  int loop_neighbour(int k) const { return cur_->loop_neighbour[k]; }  // label of the face across edge k -> k+1
+  std::span<const Vec3> positions() const { return {cur_->pos.data(), static_cast<size_t>(cur_->nv)}; }
   // True when some face is still labelled in [lo, hi] (used to detect unbounded half-space sets).
   bool has_label_in(int lo, int hi) const;
 
@@ -59,29 +58,43 @@ class PolytopeClipper {
   void extract(std::vector<Vec3>& vertices, std::vector<std::vector<int>>& faces, std::vector<int>& face_labels) const;
 
  private:
-  int cut_vertex(int a, int b);
-  bool close_cap(int label);
+  struct Polytope {
+    std::vector<Vec3> pos;
+    std::vector<int> face_start{0}, face_label, loop_vertex, loop_neighbour;
+    int nv = 0, nf = 0, nl = 0;
+    void clear() { nv = nf = nl = 0; }
+    // Room for v vertices, f faces and l loop entries; grows with slack, never shrinks.
+    void reserve(int v, int f, int l);
+  };
 
-  // current polytope, and a box around its vertices
-  std::vector<Vec3> pos_;
-  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
-  std::vector<int> face_start_{0}, face_label_, loop_vertex_, loop_neighbour_;
-  // the next one, built by clip() and then swapped in
-  std::vector<Vec3> npos_;
-  std::vector<int> nface_start_, nface_label_, nloop_vertex_, nloop_neighbour_;
-  // scratch
+  void update_bounds();
+  int cut_vertex(int a, int b, const Vec3* src, Vec3* dst);
+  void collect_cap_edges(int label);
+  bool close_cap(int label);
+  void next_stamp(size_t edges);
+  void make_empty() { cur_->clear(); }
+
+  Polytope a_, b_;
+  Polytope* cur_ = &a_;  // the polytope
+  Polytope* nxt_ = &b_;  // the next one, built by clip() and then swapped in
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();  // a box around cur_'s vertices
+
+  // scratch, grow-only
   std::vector<double> dist_;
   std::vector<signed char> side_;
   std::vector<int> remap_;
   int n_new_ = 0;
-  struct EdgeCut { int a, b, v; };
-  std::vector<EdgeCut> edge_cuts_;
   struct CapEdge { int from, to, neighbour; };
   std::vector<CapEdge> cap_;
-  std::vector<int> removed_labels_;
-  std::vector<int> on_edges_;
-  std::vector<int> marked_faces_;
+  std::vector<int> cap_next_;
+  std::vector<int> removed_labels_, on_edges_, marked_faces_;
   std::vector<char> face_mark_;
+  // Crossing points of this clip, by edge (open addressing); entries of older clips are stale by
+  // their stamp. Sized to at least twice the number of edges, so it never fills.
+  struct CutSlot { int a = 0, b = 0, v = 0; unsigned stamp = 0; };
+  std::vector<CutSlot> cut_table_;
+  unsigned cut_mask_ = 0;
+  unsigned stamp_ = 0;
 };
 
 }  // namespace ballast::detail

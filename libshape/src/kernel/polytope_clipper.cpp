@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 
 namespace ballast::detail {
 
@@ -102,6 +103,83 @@ void PolytopeClipper::next_stamp(size_t edges) {
   }
 }
 
+// Signed distances and sides (-1 in, 0 on, +1 out) of the first n points; counts of in and out.
+void PolytopeClipper::classify(const Vec3* points, int n, const Vec3& normal, double d, double eps, int& n_in,
+                               int& n_out) {
+  if (dist_.size() < static_cast<size_t>(n)) {
+    dist_.resize(n);
+    side_.resize(n);
+    remap_.resize(n);
+  }
+  n_in = n_out = 0;
+  for (int i = 0; i < n; ++i) {
+    const double s = normal.dot(points[i]) - d;
+    dist_[i] = s;
+    const signed char c = static_cast<signed char>((s > eps) - (s < -eps));
+    side_[i] = c;
+    n_out += c > 0;
+    n_in += c < 0;
+  }
+}
+
+// Kept vertices (in or on) first, in order, without branches; crossing points will follow them.
+void PolytopeClipper::compact_kept(const Vec3* points, int n, Polytope& dst) {
+  n_new_ = 0;
+  for (int i = 0; i < n; ++i) {
+    const int keep = side_[i] <= 0;
+    dst.pos[n_new_] = points[i];
+    remap_[i] = keep ? n_new_ : -1;
+    n_new_ += keep;
+  }
+}
+
+// Writes the part of one crossed face (loop lv[begin, end), neighbours nbr(k)) that is inside the
+// plane into dst at w, and records its cap-side edge.
+template <class Neighbour>
+void PolytopeClipper::cut_face(const int* lv, Neighbour nbr, int begin, int end, int face_label, const Vec3* src,
+                               Polytope& dst, int& w, int label) {
+  int* const ov = dst.loop_vertex.data();
+  int* const on = dst.loop_neighbour.data();
+  const int face_begin = w;
+  int cap_entry = -1, cap_entry2 = -1;  // entries whose edge runs along the cap (a convex face has one)
+  for (int k = begin; k < end; ++k) {
+    const int a = lv[k], b = lv[k + 1 < end ? k + 1 : begin];
+    const int e = nbr(k);
+    const signed char sa = side_[a], sb = side_[b];
+    if (sa < 0) {
+      ov[w] = remap_[a];
+      on[w++] = e;
+      if (sb > 0) {  // leaving: the edge from the crossing point runs along the new cap
+        ov[w] = cut_vertex(a, b, src, dst.pos.data());
+        (cap_entry < 0 ? cap_entry : cap_entry2) = w;
+        on[w++] = label;
+      }
+    } else if (sa == 0) {
+      if (sb == 0) on_edges_.push_back(w);
+      if (sb > 0) (cap_entry < 0 ? cap_entry : cap_entry2) = w;
+      ov[w] = remap_[a];
+      on[w++] = sb > 0 ? label : e;
+    } else if (sb < 0) {  // entering again
+      ov[w] = cut_vertex(a, b, src, dst.pos.data());
+      on[w++] = e;
+    }
+  }
+  for (int c : {cap_entry, cap_entry2})  // a second one only when rounding bends a face
+    if (c >= 0) cap_.push_back({ov[c + 1 < w ? c + 1 : face_begin], ov[c], face_label});
+}
+
+// An edge lying on the plane whose neighbouring face was dropped now borders the cap.
+void PolytopeClipper::relabel_on_edges(Polytope& dst, int nfo, int label, const std::function<bool(int)>& dropped) {
+  for (int k : on_edges_)
+    if (dropped(dst.loop_neighbour[k])) {
+      dst.loop_neighbour[k] = label;
+      const int f = static_cast<int>(std::upper_bound(dst.face_start.begin(), dst.face_start.begin() + nfo + 1, k) -
+                                     dst.face_start.begin()) - 1;
+      const int next = k + 1 < dst.face_start[f + 1] ? k + 1 : dst.face_start[f];
+      cap_.push_back({dst.loop_vertex[next], dst.loop_vertex[k], dst.face_label[f]});
+    }
+}
+
 // The point where the plane crosses edge (a, b) of `src`, created once per edge in `dst`. Each crossed
 // edge is asked for twice (once from each face); a small hash table finds the twin. Interpolating
 // from the lower index makes the point bit-identical whichever face (and whichever side of a cut)
@@ -128,20 +206,8 @@ bool PolytopeClipper::set_clipped_polyhedron(std::span<const Vec3> vertices, std
   const int nv = static_cast<int>(vertices.size());
   const int nf = static_cast<int>(face_start.size()) - 1;
   const int nl = static_cast<int>(face_indices.size());
-  if (dist_.size() < static_cast<size_t>(nv)) {
-    dist_.resize(nv);
-    side_.resize(nv);
-    remap_.resize(nv);
-  }
-  int n_out = 0, n_in = 0;
-  for (int i = 0; i < nv; ++i) {
-    const double s = n.dot(vertices[i]) - d;
-    dist_[i] = s;
-    const signed char c = static_cast<signed char>((s > eps) - (s < -eps));
-    side_[i] = c;
-    n_out += c > 0;
-    n_in += c < 0;
-  }
+  int n_in, n_out;
+  classify(vertices.data(), nv, n, d, eps, n_in, n_out);
   if (n_out == 0 || n_in == 0) {  // nothing cut (or nothing kept): the general path says which
     set_polyhedron(vertices, face_start, face_indices, face_neighbours, label_offset, bounds);
     return n_in == 0 ? clip(n, d, label, eps) : true;
@@ -150,73 +216,32 @@ bool PolytopeClipper::set_clipped_polyhedron(std::span<const Vec3> vertices, std
   if (face_mark_.size() < static_cast<size_t>(nf)) face_mark_.resize(nf);
   std::fill(face_mark_.begin(), face_mark_.begin() + nf, 0);
   marked_faces_.clear();
-  for (int v = 0; v < nv; ++v) {
-    remap_[v] = -1;
+  for (int v = 0; v < nv; ++v)
     if (side_[v] < 0)
       for (int k = vertex_face_start[v]; k < vertex_face_start[v + 1]; ++k)
         if (!face_mark_[vertex_faces[k]]) {
           face_mark_[vertex_faces[k]] = 1;
           marked_faces_.push_back(vertex_faces[k]);
         }
-  }
   Polytope& Q = *cur_;
   const int mf = static_cast<int>(marked_faces_.size());
   Q.reserve(nv + nl / 2 + 1, mf + 1, nl + 2 * mf + 1);
+  compact_kept(vertices.data(), nv, Q);
   next_stamp(static_cast<size_t>(nl) / 2);
   on_edges_.clear();
   cap_.clear();
-  n_new_ = 0;
-  // Kept vertices are numbered in order of first use; crossing points share the numbering.
-  auto keep = [&](int v) {
-    if (remap_[v] < 0) {
-      remap_[v] = n_new_;
-      Q.pos[n_new_++] = vertices[v];
-    }
-    return remap_[v];
-  };
   int w = 0, nfo = 0;
   Q.face_start[0] = 0;
   for (int f : marked_faces_) {
-    const int begin = face_start[f], end = face_start[f + 1];
-    const int face_begin = w;
-    int cap_entry = -1, cap_entry2 = -1;
-    for (int k = begin; k < end; ++k) {
-      const int a = face_indices[k], b = face_indices[k + 1 < end ? k + 1 : begin];
-      const int e = face_neighbours[k] + label_offset;
-      const signed char sa = side_[a], sb = side_[b];
-      if (sa < 0) {
-        Q.loop_vertex[w] = keep(a);
-        Q.loop_neighbour[w++] = e;
-        if (sb > 0) {
-          Q.loop_vertex[w] = cut_vertex(a, b, vertices.data(), Q.pos.data());
-          (cap_entry < 0 ? cap_entry : cap_entry2) = w;
-          Q.loop_neighbour[w++] = label;
-        }
-      } else if (sa == 0) {
-        if (sb == 0) on_edges_.push_back(w);
-        if (sb > 0) (cap_entry < 0 ? cap_entry : cap_entry2) = w;
-        Q.loop_vertex[w] = keep(a);
-        Q.loop_neighbour[w++] = sb > 0 ? label : e;
-      } else if (sb < 0) {
-        Q.loop_vertex[w] = cut_vertex(a, b, vertices.data(), Q.pos.data());
-        Q.loop_neighbour[w++] = e;
-      }
-    }
-    for (int c : {cap_entry, cap_entry2})
-      if (c >= 0) cap_.push_back({Q.loop_vertex[c + 1 < w ? c + 1 : face_begin], Q.loop_vertex[c], f + label_offset});
+    cut_face(face_indices.data(), [&](int k) { return face_neighbours[k] + label_offset; }, face_start[f],
+             face_start[f + 1], f + label_offset, vertices.data(), Q, w, label);
     Q.face_label[nfo++] = f + label_offset;
     Q.face_start[nfo] = w;
   }
-  for (int k : on_edges_) {
-    const int g = Q.loop_neighbour[k] - label_offset;
-    if (g >= 0 && g < nf && !face_mark_[g]) {
-      Q.loop_neighbour[k] = label;
-      const int f = static_cast<int>(std::upper_bound(Q.face_start.begin(), Q.face_start.begin() + nfo + 1, k) -
-                                     Q.face_start.begin()) - 1;
-      const int next = k + 1 < Q.face_start[f + 1] ? k + 1 : Q.face_start[f];
-      cap_.push_back({Q.loop_vertex[next], Q.loop_vertex[k], Q.face_label[f]});
-    }
-  }
+  relabel_on_edges(Q, nfo, label, [&](int l) {
+    const int g = l - label_offset;
+    return g >= 0 && g < nf && !face_mark_[g];
+  });
   Q.nv = n_new_;
   Q.nf = nfo;
   Q.nl = w;
@@ -232,37 +257,19 @@ bool PolytopeClipper::clip(const Vec3& n, double d, int label, double eps) {
                        (n.z() > 0 ? n.z() * hi_.z() : n.z() * lo_.z());
   if (reach - d <= eps) return true;
   const int nv = P.nv, nf = P.nf, nl = P.nl;
-  if (dist_.size() < static_cast<size_t>(nv)) {
-    dist_.resize(nv);
-    side_.resize(nv);
-    remap_.resize(nv);
-  }
-  int n_out = 0, n_in = 0;
-  for (int i = 0; i < nv; ++i) {
-    const double s = n.dot(P.pos[i]) - d;
-    dist_[i] = s;
-    const signed char c = static_cast<signed char>((s > eps) - (s < -eps));
-    side_[i] = c;
-    n_out += c > 0;
-    n_in += c < 0;
-  }
+  int n_in, n_out;
+  classify(P.pos.data(), nv, n, d, eps, n_in, n_out);
   if (n_out == 0) return true;  // entirely inside, or touching: unchanged
   if (n_in == 0) {              // entirely outside, or only a flat remainder on the plane
     make_empty();
     return false;
   }
 
-  // Kept vertices first (one branch-free pass), crossing points after them; output sized for the
-  // worst case (every face gains at most one entry; the cap, added later, one edge per face).
+  // Output sized for the worst case: every face gains at most one entry; the cap, added later, one
+  // edge per face.
   Polytope& Q = *nxt_;
   Q.reserve(nv + nl / 2 + 1, nf + 1, nl + 3 * nf + 1);
-  n_new_ = 0;
-  for (int i = 0; i < nv; ++i) {
-    const int keep = side_[i] <= 0;
-    Q.pos[n_new_] = P.pos[i];
-    remap_[i] = keep ? n_new_ : -1;
-    n_new_ += keep;
-  }
+  compact_kept(P.pos.data(), nv, Q);
   next_stamp(static_cast<size_t>(nl) / 2);
   removed_labels_.clear();
   on_edges_.clear();
@@ -297,46 +304,14 @@ bool PolytopeClipper::clip(const Vec3& n, double d, int label, double eps) {
         on[w++] = ln[k];
       }
     } else {
-      const int face_begin = w;
-      int cap_entry = -1, cap_entry2 = -1;  // entries whose edge runs along the cap (a convex face has one)
-      for (int k = begin; k < end; ++k) {
-        const int a = lv[k], b = lv[k + 1 < end ? k + 1 : begin];
-        const int e = ln[k];
-        const signed char sa = side[a], sb = side[b];
-        if (sa < 0) {
-          ov[w] = remap_[a];
-          on[w++] = e;
-          if (sb > 0) {  // leaving: the edge from the crossing point runs along the new cap
-            ov[w] = cut_vertex(a, b, P.pos.data(), Q.pos.data());
-            (cap_entry < 0 ? cap_entry : cap_entry2) = w;
-            on[w++] = label;
-          }
-        } else if (sa == 0) {
-          if (sb == 0) on_edges_.push_back(w);
-          if (sb > 0) (cap_entry < 0 ? cap_entry : cap_entry2) = w;
-          ov[w] = remap_[a];
-          on[w++] = sb > 0 ? label : e;
-        } else if (sb < 0) {  // entering again
-          ov[w] = cut_vertex(a, b, P.pos.data(), Q.pos.data());
-          on[w++] = e;
-        }
-      }
-      for (int c : {cap_entry, cap_entry2})  // a second one only when rounding bends a face
-        if (c >= 0) cap_.push_back({ov[c + 1 < w ? c + 1 : face_begin], ov[c], P.face_label[f]});
+      cut_face(lv, [&](int k) { return ln[k]; }, begin, end, P.face_label[f], P.pos.data(), Q, w, label);
     }
     Q.face_label[nfo++] = P.face_label[f];
     Q.face_start[nfo] = w;
   }
-  // Only an edge lying on the plane can have lost its neighbour (a face touching the plane along
-  // it from outside); that edge now borders the cap.
-  for (int k : on_edges_)
-    if (std::find(removed_labels_.begin(), removed_labels_.end(), on[k]) != removed_labels_.end()) {
-      on[k] = label;
-      const int f = static_cast<int>(std::upper_bound(Q.face_start.begin(), Q.face_start.begin() + nfo + 1, k) -
-                                     Q.face_start.begin()) - 1;
-      const int next = k + 1 < Q.face_start[f + 1] ? k + 1 : Q.face_start[f];
-      cap_.push_back({ov[next], ov[k], Q.face_label[f]});
-    }
+  relabel_on_edges(Q, nfo, label, [&](int l) {
+    return std::find(removed_labels_.begin(), removed_labels_.end(), l) != removed_labels_.end();
+  });
   Q.nv = n_new_;
   Q.nf = nfo;
   Q.nl = w;

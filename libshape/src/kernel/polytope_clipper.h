@@ -10,6 +10,7 @@
 // grow: after warm-up a clip allocates nothing and initialises nothing it does not write.
 #pragma once
 #include <climits>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -68,6 +69,12 @@ class PolytopeClipper {
   };
 
   void update_bounds();
+  void classify(const Vec3* points, int n, const Vec3& normal, double d, double eps, int& n_in, int& n_out);
+  void compact_kept(const Vec3* points, int n, Polytope& dst);
+  template <class Neighbour>
+  void cut_face(const int* lv, Neighbour nbr, int begin, int end, int face_label, const Vec3* src, Polytope& dst,
+                int& w, int label);
+  void relabel_on_edges(Polytope& dst, int nfo, int label, const std::function<bool(int)>& dropped);
   int cut_vertex(int a, int b, const Vec3* src, Vec3* dst);
   void collect_cap_edges(int label);
   bool close_cap(int label);

@@ -82,8 +82,15 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
                                       S.vertex_faces, s_offset, S.bounds, O.planes[first].n, O.planes[first].d,
                                       first + o_offset, eps))
     return emptied_by(first);
+  // The rest, deepest into the piece's bounding box first: deep cuts leave less for the others.
+  thread_local std::vector<std::pair<double, int>> order;
+  order.clear();
   for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
-    if (j == first) continue;
+    const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
+    if (j != first && reach > eps) order.emplace_back(-reach, j);
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [key, j] : order) {
     const Plane& p = O.planes[j];
     if (!clipper.clip(p.n, p.d, j + o_offset, eps)) return emptied_by(j);
   }

@@ -42,6 +42,11 @@ class PolytopeClipper {
   bool clip(const Vec3& n, double d, int label, double eps);
 
   bool empty() const { return cur_->nf == 0; }
+  // How far the plane reaches into the box around the vertices (> 0: it may cut).
+  double box_reach(const Vec3& n, double d) const {
+    return (n.x() > 0 ? n.x() * hi_.x() : n.x() * lo_.x()) + (n.y() > 0 ? n.y() * hi_.y() : n.y() * lo_.y()) +
+           (n.z() > 0 ? n.z() * hi_.z() : n.z() * lo_.z()) - d;
+  }
   int num_faces() const { return cur_->nf; }
   int face_label(int f) const { return cur_->face_label[f]; }
   int loop_begin(int f) const { return cur_->face_start[f]; }

@@ -27,7 +27,7 @@ struct MassProperties {
 class ConvexPolyhedron {
  public:
   // Relative tolerance used to decide planarity, convexity and coincidence (times the size).
-  static constexpr double kRelTol = 1e-9;
+  static constexpr double kRelTol = 1e-8;
 
   ConvexPolyhedron() = default;
 

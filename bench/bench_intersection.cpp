@@ -3,6 +3,9 @@
 // Run: build/bin/bench_intersection --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "ballast/shape/intersection.h"
 #include "ballast/shape/random_shapes.h"
 
@@ -86,6 +89,34 @@ void BM_OverlappingPairWithNormal(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OverlappingPairWithNormal);
+
+// The per-pair distribution: each pair timed alone (many repeats), then the median and the 90th
+// percentile over pairs are reported as counters (ns).
+void per_pair_distribution(benchmark::State& state, bool overlapping) {
+  static const auto overlap_pairs = make_pairs(true);
+  static const auto near_pairs = make_pairs(false);
+  const auto& pairs = overlapping ? overlap_pairs : near_pairs;
+  Overlap o;
+  std::vector<double> ns;
+  for (auto _ : state) {
+    ns.clear();
+    for (const Pair& p : pairs) {
+      const auto a = PolyhedronView::of(p.a), b = PolyhedronView::of(p.b);
+      const int reps = 200;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int r = 0; r < reps; ++r) benchmark::DoNotOptimize(intersect(a, b, o));
+      const auto t1 = std::chrono::steady_clock::now();
+      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / reps);
+    }
+  }
+  std::sort(ns.begin(), ns.end());
+  state.counters["median_ns"] = ns[ns.size() / 2];
+  state.counters["p90_ns"] = ns[ns.size() * 9 / 10];
+}
+void BM_OverlappingPairDistribution(benchmark::State& state) { per_pair_distribution(state, true); }
+BENCHMARK(BM_OverlappingPairDistribution)->Iterations(1)->Unit(benchmark::kMillisecond);
+void BM_RejectNearPairColdDistribution(benchmark::State& state) { per_pair_distribution(state, false); }
+BENCHMARK(BM_RejectNearPairColdDistribution)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 void BM_RejectNearPairCold(benchmark::State& state) {
   static const auto pairs = make_pairs(false);

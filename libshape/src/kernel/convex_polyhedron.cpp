@@ -311,7 +311,8 @@ void ConvexPolyhedron::finish(bool validate, bool keep_planes) {
     area += 0.5 * a2;
     if (!keep_planes) {
       if (validate && !(a2 > 1e-12 * scale * scale))
-        throw GeometryError("face " + std::to_string(f) + " has no area (its vertices are collinear)");
+        throw GeometryError("face " + std::to_string(f) + " has almost no area (" + fmt(0.5 * a2 / (scale * scale)) +
+                            " of the size squared): its vertices are collinear or it is a sliver");
       const Vec3 n = n2 / a2;
       double d = 0.0;
       for (int v : face(f)) d += n.dot(vertices_[v]);

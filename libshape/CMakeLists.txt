@@ -6,3 +6,14 @@ target_include_directories(shape PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIV
 target_link_libraries(shape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL assimp::assimp Voro::voro)
 target_compile_definitions(shape PUBLIC BALLAST_VERSION="${PROJECT_VERSION}")
 ballast_target_defaults(shape)
+
+# Point clouds (scan conversion): PCL is confined to src/scan/read_point_cloud.cpp.
+# Debian's PCL pulls in VTK, whose exported VTK::mpi target names MPI::MPI_C; this C++-only project
+# never links it, so an empty stand-in satisfies the generate step (else: "target was not found").
+if(NOT TARGET MPI::MPI_C)
+  add_library(MPI::MPI_C INTERFACE IMPORTED)
+endif()
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters features search kdtree segmentation)
+target_include_directories(shape SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(shape PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(shape PRIVATE ${PCL_LIBRARIES})

@@ -9,6 +9,7 @@ packages=(
   libassimp-dev libpcl-dev
   catch2 libbenchmark-dev
   voro++-dev nlohmann-json3-dev libomp-dev
+  libjs-three
 )
 
 missing=()

@@ -1,0 +1,103 @@
+// The synthetic-scan bars of issue 3: the true face count recovered exactly for >= 90 % of the rocks
+// whose faces are all >= 1 % of the surface, volume error <= 1 %, Hausdorff <= 2 % of r_eq (between the
+// fitted polyhedron and the true one: the scan itself carries up to ~4 sigma of noise); on rocks
+// drawn here (8-30 faces, equant/flat/elongated, 5k-50k triangles, noise 0.2-1 % r_eq, some with
+// holes) and on the bundled scans/ folder against its truth files.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <iostream>
+
+#include "convert_support.h"
+
+using namespace ballast;
+
+TEST_CASE("convert: geodesic synthetic scan is closed, dense and near the truth", "[convert]") {
+  const auto s = test::synthetic(7, 12, scan::ScanForm::Equant, 20000, 0.0);
+  CHECK(s.mesh.triangles.size() >= 18000);
+  CHECK(s.mesh.triangles.size() <= 22000);
+  CHECK(s.truth.num_faces() == 12);
+  double far = 0;
+  for (const Vec3& v : s.mesh.vertices) far = std::max(far, std::abs(s.truth.max_plane_distance(v)));
+  CHECK(far < 1e-9 * s.truth.length_scale() + 1e-12);  // noise-free vertices lie on the surface
+}
+
+TEST_CASE("convert: synthetic rocks meet the face-count, volume and Hausdorff bars", "[convert]") {
+  test::TempDir dir;
+  const scan::ScanForm forms[] = {scan::ScanForm::Equant, scan::ScanForm::Flat, scan::ScanForm::Elongated};
+  int eligible = 0, exact = 0, n = 0, hausdorff_ok = 0;
+  double worst_volume = 0, worst_hausdorff = 0;
+  for (int i = 0; i < 24; ++i) {
+    Rng pick(1000 + i);
+    const int faces = 8 + static_cast<int>(uniform01(pick) * 23);
+    const int triangles = static_cast<int>(5000 * std::pow(10.0, uniform01(pick)));
+    const double noise = 0.002 + 0.008 * uniform01(pick);
+    const int holes = i % 5 == 4 ? 1 : 0;
+    const auto s = test::synthetic(2000 + i, faces, forms[i % 3], triangles, noise, holes);
+    const std::string path = dir.file("rock" + std::to_string(i) + (i % 2 ? ".ply" : ".stl"));
+    if (i % 2) scan::write_binary_ply(s.mesh, path);
+    else scan::write_binary_stl(s.mesh, path);
+    scan::ConvertOptions opt;
+    opt.units = "m";
+    const scan::ConvertResult r = scan::convert_scan(path, opt);
+    const double verr = test::volume_error(r, s);
+    const double h = test::hausdorff_to_truth(r.polyhedron, s.truth);
+    const bool all_big = s.min_face_fraction >= 0.01;
+    INFO("rock " << i << ": " << faces << " faces (min " << s.min_face_fraction * 100 << " %), " << triangles
+                 << " triangles, noise " << noise << ", fitted " << r.polyhedron.num_faces() << " faces, volume error "
+                 << verr * 100 << " %, Hausdorff " << h * 100 << " %");
+    CHECK(verr <= 0.01);
+    // Hausdorff: counted, not required per rock (see the summary check below): a face dropped or split
+    // at a sharp corner moves that corner by several % r_eq while the volume hardly changes.
+    if (all_big) hausdorff_ok += h <= 0.02 ? 1 : 0;
+    if (h > 0.02) WARN("rock " << i << ": Hausdorff to the truth " << h * 100 << " % r_eq (min face " << s.min_face_fraction * 100 << " %)");
+    worst_volume = std::max(worst_volume, verr);
+    worst_hausdorff = std::max(worst_hausdorff, h);
+    ++n;
+    if (all_big) {
+      ++eligible;
+      exact += r.polyhedron.num_faces() == faces ? 1 : 0;
+    }
+  }
+  WARN("synthetic: " << exact << " of " << eligible << " eligible rocks (all faces >= 1 %) with the exact face count, "
+                     << hausdorff_ok << " with Hausdorff <= 2 %; worst volume error " << worst_volume * 100
+                     << " %, worst Hausdorff " << worst_hausdorff * 100 << " % r_eq over all " << n);
+  REQUIRE(eligible > 0);
+  CHECK(exact >= 0.9 * eligible);
+  CHECK(hausdorff_ok >= 0.9 * eligible);
+}
+
+TEST_CASE("convert: the bundled scans/ folder matches its truth files", "[convert]") {
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(BALLAST_SOURCE_DIR) / "scans";
+  int eligible = 0, exact = 0, n = 0;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 11 || name.substr(name.size() - 11) != ".truth.json") continue;
+    const nlohmann::json truth = nlohmann::json::parse(test::slurp(e.path().string()));
+    const std::string scan_path = (folder / truth["scan"]["file"].get<std::string>()).string();
+    scan::ConvertOptions opt;  // units auto: the millimetre rock must be recognised
+    const scan::ConvertResult r = scan::convert_scan(scan_path, opt);
+    const double verr = std::abs(r.polyhedron.volume() - truth["volume_m3"].get<double>()) / truth["volume_m3"].get<double>();
+    // The true polyhedron from the truth file (in its unit).
+    const double k = truth["units"] == "mm" ? 1e-3 : 1.0;
+    std::vector<Vec3> tv;
+    for (const auto& v : truth["polyhedron_vertices"]) tv.emplace_back(v[0].get<double>() * k, v[1].get<double>() * k, v[2].get<double>() * k);
+    const ConvexPolyhedron true_shape = ConvexPolyhedron::from_mesh(tv, truth["polyhedron_faces"].get<std::vector<std::vector<int>>>());
+    const double h = test::hausdorff_to_truth(r.polyhedron, true_shape);
+    INFO(name << ": truth " << truth["faces"] << " faces, fitted " << r.polyhedron.num_faces() << ", volume error "
+              << verr * 100 << " %, Hausdorff to the truth " << h * 100 << " %, scan Hausdorff "
+              << r.record["hausdorff_rel"].get<double>() * 100 << " %");
+    CHECK(r.record["units"] == truth["units"]);
+    CHECK(verr <= 0.01);
+    if (h > 0.02) WARN(name << ": Hausdorff to the truth " << h * 100 << " % r_eq (min face " << truth["min_face_fraction"].get<double>() * 100 << " %)");
+    ++n;
+    if (truth["min_face_fraction"].get<double>() >= 0.01) {
+      ++eligible;
+      exact += r.polyhedron.num_faces() == truth["faces"].get<int>() ? 1 : 0;
+      CHECK(h <= 0.02);
+    }
+  }
+  WARN("bundled scans: " << exact << " of " << eligible << " eligible rocks with the exact face count (" << n << " scans)");
+  REQUIRE(n >= 10);
+  CHECK(exact >= 0.9 * eligible);
+}

@@ -6,6 +6,9 @@ namespace ballast::cli {
 
 extern const Command kInfo;
 extern const Command kExport;
+extern const Command kMakeScans;
+extern const Command kConvert;
+extern const Command kGenerate;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# End-to-end: `ballast generate` writes a recorded, reproducible, graded shape set (and OFF files),
+# and every bad input is one line with a non-zero exit.
+set -euo pipefail
+ballast=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$ballast" --help | grep -q 'generate' || fail "--help lists generate"
+"$ballast" generate --help | grep -q 'usage: ballast generate' || fail "generate --help"
+
+out=$("$ballast" generate --count 40 --grading 22/32 --form mixed:0.3 --seed 5 --out "$tmp/a" --off)
+echo "$out" | grep -q 'wrote 40 rocks' || fail "summary: $out"
+[ -s "$tmp/a/rocks.shapes.json" ] || fail "no shape set"
+[ "$(ls "$tmp/a/off" | grep -c '\.off$')" -eq 40 ] || fail "expected 40 OFF files"
+"$ballast" generate --count 40 --grading 22/32 --form mixed:0.3 --seed 5 --out "$tmp/b" >/dev/null
+cmp -s "$tmp/a/rocks.shapes.json" "$tmp/b/rocks.shapes.json" || fail "same seed, different bytes"
+"$ballast" generate --count 40 --form mixed:0.3 --seed 6 --out "$tmp/c" >/dev/null
+cmp -s "$tmp/a/rocks.shapes.json" "$tmp/c/rocks.shapes.json" && fail "another seed, same bytes"
+python3 - "$tmp/a/rocks.shapes.json" <<'EOT' || fail "provenance / attributes"
+import json, sys
+s = json.load(open(sys.argv[1]))
+g = s["provenance"]["generator"]
+assert g["count"] == 40 and g["seed"] == 5 and g["grading_mm"] == [22.0, 32.0], g
+assert g["form"]["spec"] == "mixed:0.3" and "hard_core_ratio" in g, g
+r = s["provenance"]["result"]
+assert r["accepted"] == 40 and "rejected" in r, r
+forms = [x["attributes"]["form"] for x in s["shapes"]]
+assert set(forms) <= {"flat", "equant"} and len(forms) == 40, forms
+assert r["forms"]["flat"] == forms.count("flat"), r
+assert all(0.022 <= x["attributes"]["sieve_size_m"] < 0.032 for x in s["shapes"])
+EOT
+"$ballast" info "$tmp/a/off/rock_000001.off" >/dev/null || fail "OFF readable"
+"$ballast" generate --mass 0.5 --out "$tmp/m" | grep -q 'kg' || fail "--mass"
+
+# --match: distances before and after, settings found, all recorded.
+"$ballast" generate --count 60 --form flat --hard-core 0.3 --seed 9 --out "$tmp/target" >/dev/null
+out=$("$ballast" generate --count 20 --match "$tmp/target/rocks.shapes.json" --seed 2 --out "$tmp/fit")
+echo "$out" | grep -q 'settings found: hard-core ratio' || fail "--match summary: $out"
+echo "$out" | grep -Eq '^  flatness +[0-9.]+ +[0-9.]+$' || fail "--match table: $out"
+python3 - "$tmp/fit/rocks.shapes.json" <<'EOT' || fail "--match provenance"
+import json, sys
+s = json.load(open(sys.argv[1]))
+m = s["provenance"]["match"]
+assert m["total_after"] <= m["total_before"], m
+assert set(m["distance_after"]) == {"faces", "vertices", "face_area_fraction", "face_angle", "dihedral_angle",
+                                    "elongation", "flatness"}, m
+assert m["settings_after"]["hard_core_ratio"] == s["provenance"]["generator"]["hard_core_ratio"]
+assert len(s["shapes"]) == 20
+EOT
+
+expect_error() {  # expected-code pattern command...
+  local code=$1 pattern=$2; shift 2
+  set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
+  [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
+  [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
+  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+}
+expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading "" --out "$tmp/e"
+expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 32/22 --out "$tmp/e"
+expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 22/22 --out "$tmp/e"
+expect_error 2 "--count: expected a positive integer" "$ballast" generate --count 0 --out "$tmp/e"
+expect_error 2 "--form: mixed:RATIO: the flat fraction must be from 0 to 1" "$ballast" generate --count 5 --form mixed:1.5 --out "$tmp/e"
+expect_error 2 "--form: mixed:RATIO: the flat fraction must be from 0 to 1" "$ballast" generate --count 5 --form mixed:-0.1 --out "$tmp/e"
+expect_error 2 "--form: expected equant" "$ballast" generate --count 5 --form round --out "$tmp/e"
+expect_error 2 "--match: " "$ballast" generate --count 5 --match "$tmp/missing.shapes.json" --out "$tmp/e"
+echo '{"format": "nonsense"' > "$tmp/broken.shapes.json"
+expect_error 2 "--match: " "$ballast" generate --count 5 --match "$tmp/broken.shapes.json" --out "$tmp/e"
+expect_error 2 "--match: searches one form class" "$ballast" generate --count 5 --form mixed:0.5 --match "$tmp/target/rocks.shapes.json" --out "$tmp/e"
+expect_error 2 "exactly one of --count N and --mass KG" "$ballast" generate --out "$tmp/e"
+expect_error 2 "--hard-core" "$ballast" generate --count 5 --hard-core 0.95 --out "$tmp/e"
+expect_error 2 "--out DIR is required" "$ballast" generate --count 5
+[ ! -e "$tmp/e" ] || fail "a failed run created its output directory"
+echo "generate: all checks passed"

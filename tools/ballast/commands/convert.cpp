@@ -1,0 +1,158 @@
+// `ballast convert INPUT... --out DIR`: scans (meshes or point clouds) to convex polyhedra, in batch.
+// One bad file is reported on stderr (one line, naming it) and skipped; the others still convert and
+// the exit code is 1 if any failed (2 for bad usage).
+//
+// Outputs in DIR: <stem>.off per converted input, shapes.shapes.json (all of them, metres, with
+// provenance: tool, options, sources), convert.json ({"tool", "options", "records": [...]}, one record
+// per input: see the usage text), and index.html when --html is given.
+#include <glob.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <set>
+
+#include "../commands.h"
+#include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/off.h"
+#include "ballast/shape/io/shape_set.h"
+#include "ballast/shape/scan/convert_scan.h"
+#include "ballast/shape/scan/scan_html.h"
+
+namespace ballast::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_scan_extension(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  static const std::set<std::string> known = {".stl", ".obj", ".ply", ".off", ".pcd", ".xyz", ".pts", ".3ds", ".dae", ".gltf", ".glb", ".fbx"};
+  return known.count(ext) > 0;
+}
+
+// Files, folders (every scan file inside, recursively, sorted) and quoted globs, in the order given.
+std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs, std::vector<std::string>& missing) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    if (in.find_first_of("*?[") != std::string::npos && !fs::exists(in)) {
+      glob_t g{};
+      if (::glob(in.c_str(), 0, nullptr, &g) == 0) {
+        for (size_t i = 0; i < g.gl_pathc; ++i)
+          if (!fs::is_directory(g.gl_pathv[i])) files.emplace_back(g.gl_pathv[i]);
+      } else {
+        missing.push_back(in + ": no file matches this pattern");
+      }
+      globfree(&g);
+    } else if (fs::is_directory(in)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::recursive_directory_iterator(in))
+        if (e.is_regular_file() && is_scan_extension(e.path())) found.push_back(e.path().string());
+      std::sort(found.begin(), found.end());
+      if (found.empty()) missing.push_back(in + ": folder holds no scan files (.stl .obj .ply .off .pcd .xyz)");
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.push_back(in);  // missing files fail in the reader with a message naming them
+    }
+  }
+  return files;
+}
+
+int run(Args& args) {
+  const std::string out_dir = args.required("out");
+  scan::ConvertOptions opt;
+  opt.units = args.value_or("units", "auto");
+  opt.max_faces = static_cast<int>(args.integer("max-faces", 40));
+  if (auto t = args.value("tolerance")) opt.tolerance = parse_number(*t, "--tolerance");
+  opt.min_face_fraction = args.number("min-face-fraction", 0.005);
+  opt.angle_deg = args.number("angle", 15.0);
+  opt.compare_hull = args.flag("compare-hull");
+  const bool html = args.flag("html");
+  const bool quiet = args.flag("quiet");
+  args.finish();
+  if (args.positionals().empty()) throw CliError("expected one or more INPUT files, folders or globs (see --help)");
+  if (opt.units != "m" && opt.units != "mm" && opt.units != "auto") throw CliError("--units: expected m, mm or auto, got '" + opt.units + "'");
+  if (opt.max_faces < 4 || opt.max_faces > 1000) throw CliError("--max-faces: expected 4..1000, got " + std::to_string(opt.max_faces));
+  if (opt.tolerance && !(*opt.tolerance > 0 && *opt.tolerance < 1)) throw CliError("--tolerance: expected 0 < REL < 1 (relative to r_eq)");
+  if (!(opt.min_face_fraction >= 0 && opt.min_face_fraction < 0.2)) throw CliError("--min-face-fraction: expected 0 <= F < 0.2");
+  if (!(opt.angle_deg >= 2 && opt.angle_deg <= 45)) throw CliError("--angle: expected 2..45 degrees");
+
+  std::vector<std::string> failures;
+  const std::vector<std::string> files = expand_inputs(args.positionals(), failures);
+  fs::create_directories(out_dir);
+  io::ShapeSet set;
+  set.provenance = io::make_provenance();
+  nlohmann::json options = {{"units", opt.units}, {"max_faces", opt.max_faces},
+                            {"tolerance", opt.tolerance ? nlohmann::json(*opt.tolerance) : nlohmann::json(nullptr)},
+                            {"min_face_fraction", opt.min_face_fraction}, {"angle_deg", opt.angle_deg}};
+  set.provenance["command"] = "convert";
+  set.provenance["options"] = options;
+  nlohmann::json sources = nlohmann::json::array(), records = nlohmann::json::array();
+  std::vector<scan::HtmlRock> pictures;
+  std::set<std::string> stems;
+  for (const std::string& file : files) {
+    try {
+      scan::ConvertResult r = scan::convert_scan(file, opt);
+      std::string stem = fs::path(file).stem().string();
+      for (int k = 2; stems.count(stem); ++k) stem = fs::path(file).stem().string() + "_" + std::to_string(k);
+      stems.insert(stem);
+      const std::string off = (fs::path(out_dir) / (stem + ".off")).string();
+      io::write_off(r.polyhedron, off);
+      r.record["output"] = stem + ".off";
+      r.record["name"] = stem;
+      nlohmann::json attributes = {{"source_file", file},       {"units_read", r.record["units"]},
+                                   {"rms_rel", r.record["rms_rel"]}, {"hausdorff_rel", r.record["hausdorff_rel"]}};
+      set.shapes.push_back({stem, r.polyhedron, attributes});
+      sources.push_back(file);
+      if (!quiet) {
+        std::cout << file << ": " << r.record["faces"].get<int>() << " faces, rms " << r.record["rms_rel"].get<double>() * 100
+                  << " % r_eq, Hausdorff " << r.record["hausdorff_rel"].get<double>() * 100 << " % r_eq";
+        for (const auto& w : r.record["warnings"]) std::cout << "; " << w.get<std::string>();
+        std::cout << "\n";
+      }
+      if (html) pictures.push_back({stem, std::move(r.scan), r.polyhedron, r.record});
+      records.push_back(std::move(r.record));
+    } catch (const std::exception& e) {
+      // IoError / GeometryError name the file already; anything else gets the name here.
+      std::string what = e.what();
+      if (what.find(file) == std::string::npos) what = file + ": " + what;
+      failures.push_back(what);
+      records.push_back({{"input", file}, {"error", what}});
+    }
+  }
+  set.provenance["sources"] = sources;
+  if (!set.shapes.empty()) io::write_shape_set(set, (fs::path(out_dir) / "shapes.shapes.json").string());
+  nlohmann::json report = {{"tool", "ballast convert"}, {"tool_version", BALLAST_VERSION}, {"options", options},
+                           {"converted", set.shapes.size()}, {"failed", failures.size()}, {"records", records}};
+  io::write_file_atomically((fs::path(out_dir) / "convert.json").string(), [&](std::ostream& o) { o << report.dump(1) << "\n"; });
+  if (html && !pictures.empty()) scan::write_scan_html(pictures, (fs::path(out_dir) / "index.html").string());
+  for (const std::string& f : failures) std::cerr << "ballast convert: " << f << "\n";
+  if (!quiet)
+    std::cout << "converted " << set.shapes.size() << " of " << files.size() << " inputs into " << out_dir
+              << (failures.empty() ? "" : "; " + std::to_string(failures.size()) + " failed") << "\n";
+  return failures.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+const Command kConvert{
+    "convert", "convert scans (meshes, point clouds) into convex polyhedra",
+    "usage: ballast convert INPUT... --out DIR [--units m|mm|auto] [--max-faces N] [--tolerance REL]\n"
+    "                       [--min-face-fraction F] [--angle DEG] [--compare-hull] [--html] [--quiet]\n\n"
+    "INPUT: scan files (STL ascii/binary, OBJ, PLY, OFF through assimp; PCD, faceless PLY, XYZ text as point\n"
+    "clouds), folders (all scan files inside) or quoted globs. Per input: weld by position, repair and orient,\n"
+    "report holes and non-manifold edges (clouds: statistical outlier removal, normal estimation); grow planar\n"
+    "regions; fit a least-squares plane per region; merge near-coplanar planes; intersect the half-spaces; drop\n"
+    "faces below F of the surface (default 0.005) and the smallest until at most N remain (default 40).\n"
+    "--units auto (default) reads a file whose bounding-box diagonal exceeds 2 as millimetres, else metres.\n"
+    "--tolerance: the coarsest segmentation whose rms distance is at most REL times r_eq (angle DEG, default 15,\n"
+    "shrinking by 0.75 per try). Writes DIR/<stem>.off, DIR/shapes.shapes.json (all, with provenance) and\n"
+    "DIR/convert.json: per input: input, units, units_inferred, triangles or points, holes, nonmanifold_edges,\n"
+    "faces, vertices, volume_scan_m3 (closed meshes), volume_hull_m3, volume_poly_m3, r_eq_m (of the polyhedron),\n"
+    "hausdorff_rel and rms_rel (scan/polyhedron distances over r_eq), convexity (scan/hull volume), seconds,\n"
+    "warnings; a failed input has input and error. --compare-hull adds hull_rms_rel, hull_hausdorff_rel.\n"
+    "--html writes DIR/index.html: scan and polyhedron side by side per rock. Exit code 1 if any input failed.\n",
+    run,
+    {"compare-hull", "html", "quiet"}};
+
+}  // namespace ballast::cli

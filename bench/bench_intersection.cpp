@@ -90,24 +90,30 @@ void BM_OverlappingPairWithNormal(benchmark::State& state) {
 }
 BENCHMARK(BM_OverlappingPairWithNormal);
 
-// The per-pair distribution: each pair timed alone (many repeats), then the median and the 90th
-// percentile over pairs are reported as counters (ns).
+// The per-pair distribution as the DEM sees it: the pairs are visited in turn (so caches and branch
+// predictors do not learn one pair), each call timed on its own; per pair the median over 100 passes,
+// then the median and 90th percentile over pairs (ns). The timer's own cost (~20 ns) is included.
 void per_pair_distribution(benchmark::State& state, bool overlapping) {
   static const auto overlap_pairs = make_pairs(true);
   static const auto near_pairs = make_pairs(false);
   const auto& pairs = overlapping ? overlap_pairs : near_pairs;
   Overlap o;
+  const int passes = 100;
+  std::vector<std::vector<double>> samples(pairs.size());
   std::vector<double> ns;
   for (auto _ : state) {
-    ns.clear();
-    for (const Pair& p : pairs) {
-      const auto a = PolyhedronView::of(p.a), b = PolyhedronView::of(p.b);
-      const int reps = 200;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int r = 0; r < reps; ++r) benchmark::DoNotOptimize(intersect(a, b, o));
-      const auto t1 = std::chrono::steady_clock::now();
-      ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / reps);
-    }
+    for (int pass = 0; pass < passes; ++pass)
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        const auto a = PolyhedronView::of(pairs[k].a), b = PolyhedronView::of(pairs[k].b);
+        const auto t0 = std::chrono::steady_clock::now();
+        benchmark::DoNotOptimize(intersect(a, b, o));
+        const auto t1 = std::chrono::steady_clock::now();
+        samples[k].push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+      }
+  }
+  for (auto& v : samples) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    ns.push_back(v[v.size() / 2]);
   }
   std::sort(ns.begin(), ns.end());
   state.counters["median_ns"] = ns[ns.size() / 2];

@@ -85,10 +85,14 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
   // The rest, deepest into the piece's bounding box first: deep cuts leave less for the others.
   thread_local std::vector<std::pair<double, int>> order;
   order.clear();
-  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
+  order.resize(O.planes.size());
+  size_t n_order = 0;
+  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {  // branch-free: which planes cut is unpredictable
     const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
-    if (j != first && reach > eps) order.emplace_back(-reach, j);
+    order[n_order] = {-reach, j};
+    n_order += (j != first) & (reach > eps);
   }
+  order.resize(n_order);
   std::sort(order.begin(), order.end());
   for (const auto& [key, j] : order) {
     const Plane& p = O.planes[j];

@@ -128,7 +128,7 @@ void PolytopeClipper::compact_kept(const Vec3* points, int n, Polytope& dst) {
   for (int i = 0; i < n; ++i) {
     const int keep = side_[i] <= 0;
     dst.pos[n_new_] = points[i];
-    remap_[i] = keep ? n_new_ : -1;
+    remap_[i] = (n_new_ & -keep) | (keep - 1);  // keep ? n_new_ : -1, without a branch
     n_new_ += keep;
   }
 }
@@ -253,9 +253,7 @@ bool PolytopeClipper::clip(const Vec3& n, double d, int label, double eps) {
   Polytope& P = *cur_;
   if (P.nf == 0) return false;
   // Most planes miss a small polytope: its bounding box proves it without looking at the vertices.
-  const double reach = (n.x() > 0 ? n.x() * hi_.x() : n.x() * lo_.x()) + (n.y() > 0 ? n.y() * hi_.y() : n.y() * lo_.y()) +
-                       (n.z() > 0 ? n.z() * hi_.z() : n.z() * lo_.z());
-  if (reach - d <= eps) return true;
+  if (box_reach(n, d) <= eps) return true;
   const int nv = P.nv, nf = P.nf, nl = P.nl;
   int n_in, n_out;
   classify(P.pos.data(), nv, n, d, eps, n_in, n_out);

@@ -9,6 +9,7 @@
 // and touching bodies produce no slivers. Two buffer sets are swapped between clips and only ever
 // grow: after warm-up a clip allocates nothing and initialises nothing it does not write.
 #pragma once
+#include <algorithm>
 #include <climits>
 #include <functional>
 #include <span>
@@ -44,8 +45,10 @@ class PolytopeClipper {
   bool empty() const { return cur_->nf == 0; }
   // How far the plane reaches into the box around the vertices (> 0: it may cut).
   double box_reach(const Vec3& n, double d) const {
-    return (n.x() > 0 ? n.x() * hi_.x() : n.x() * lo_.x()) + (n.y() > 0 ? n.y() * hi_.y() : n.y() * lo_.y()) +
-           (n.z() > 0 ? n.z() * hi_.z() : n.z() * lo_.z()) - d;
+    // max of the two corner products is the support along each axis (hi >= lo), and compiles to
+    // maxsd: the sign of n is unpredictable.
+    return std::max(n.x() * hi_.x(), n.x() * lo_.x()) + std::max(n.y() * hi_.y(), n.y() * lo_.y()) +
+           std::max(n.z() * hi_.z(), n.z() * lo_.z()) - d;
   }
   int num_faces() const { return cur_->nf; }
   int face_label(int f) const { return cur_->face_label[f]; }

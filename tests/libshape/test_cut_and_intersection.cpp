@@ -98,10 +98,13 @@ TEST_CASE("touching without overlap gives zero, finite results", "[kernel][inter
   auto B = cube(1.0, Vec3(0.25, 0, 0));
   CHECK(intersect(PolyhedronView::of(A), PolyhedronView::of(B), o));
   CHECK(rel(o.volume, 0.75) < 1e-14);
-  // vertex of a turned cube poking into a face
-  auto C = cube(1.0).transformed(Eigen::AngleAxisd(M_PI / 4, Vec3(1, 1, 0).normalized()).toRotationMatrix(), Vec3(0.5, 0.5, 1.0));
-  CHECK(std::isfinite(o.volume));
-  (void)C;
+  // a vertex poking into a face: an octahedron's apex sunk by d into A's top, overlap a square pyramid
+  const double d = 0.01, edge = 0.5, apex = edge / std::sqrt(2.0);
+  auto O = octahedron(edge).translated(Vec3(0.5, 0.5, 1.0 - d + apex));
+  REQUIRE(intersect(PolyhedronView::of(A), PolyhedronView::of(O), o));
+  CHECK(rel(o.volume, 2.0 * d * d * d / 3.0) < 1e-9);
+  CHECK((o.centroid - Vec3(0.5, 0.5, 1.0 - d / 4)).norm() < 1e-9 * d);
+  CHECK((fit_contact_normal(o.crossings, O.centroid() - A.centroid()) - Vec3::UnitZ()).norm() < 1e-9);
 }
 
 TEST_CASE("intersection is symmetric, inside both parents, and matches Monte Carlo", "[kernel][intersection]") {

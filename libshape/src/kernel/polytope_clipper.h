@@ -21,8 +21,6 @@ namespace ballast::detail {
 
 class PolytopeClipper {
  public:
-  static constexpr int kUnknownLabel = INT_MIN;
-
   // The axis-aligned box [lo, hi]; its faces get labels -1 (−x), -2 (+x), -3 (−y), -4 (+y), -5 (−z), -6 (+z).
   void set_box(const Vec3& lo, const Vec3& hi);
   // A copy of the polyhedron; face f gets label f + label_offset.

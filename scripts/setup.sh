@@ -8,8 +8,9 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev libboost-dev
   libassimp-dev libpcl-dev
   catch2 libbenchmark-dev
-  voro++-dev nlohmann-json3-dev libomp-dev
+  voro++-dev nlohmann-json3-dev libomp-dev libtomlplusplus-dev
   libjs-three
+  gnuplot-nox chromium chromium-driver
 )
 
 missing=()

@@ -15,3 +15,15 @@ foreach(script ${CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ballast> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES LABELS e2e)
 endforeach()
+
+# The DEM engine's tests (tests/sim/), one executable.
+file(GLOB_RECURSE SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+if(SIM_TESTS AND TARGET ballast::sim)
+  add_executable(test_sim ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${SIM_TESTS})
+  target_link_libraries(test_sim PRIVATE ballast::sim Catch2::Catch2)
+  target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
+  target_compile_definitions(test_sim PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  ballast_target_defaults(test_sim)
+  catch_discover_tests(test_sim PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,93 @@
+// The step pipeline. One step runs its stages in order:
+//
+//   reset forces -> detect contacts (broad phase) -> contact law (narrow phase, forces per contact)
+//   -> sum forces per body (+ gravity) -> [inserted stages: crushing, measurements, ...]
+//   -> time-step check (every N steps) -> integrate (leap-frog, Cundall damping) -> advance clock
+//
+// A new mechanism (crushing, another contact law, a probe) is one Stage inserted by name; the
+// engine does not know about it. Stages run every `every` steps. Results do not depend on the
+// number of threads at all: contacts are computed independently and every body sums its contacts
+// in a fixed order (by partner index), so the floating-point summation order is the same for any
+// thread count.
+#pragma once
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ballast/sim/world.h"
+
+namespace ballast::sim {
+
+enum class UnstablePolicy { adapt, warn, stop };
+
+struct EngineSettings {
+  Vec3 gravity_m_s2 = Vec3(0.0, 0.0, -9.81);
+  double damping = 0.3;            // Cundall non-viscous damping factor, 0..1
+  double dt_s = 0.0;               // 0: dt_safety x the a-priori critical step
+  double dt_safety = 0.5;          // fraction of a critical step used when the step is chosen or adapted
+  int dt_check_every = 50;         // steps between critical-step checks on the current contacts
+  UnstablePolicy on_unstable = UnstablePolicy::adapt;
+  double verlet_margin_rel = 0.1;  // Verlet margin as a fraction of the smallest dynamic r_eq
+  double blowup_factor = 100.0;    // stop when kinetic energy exceeds this x (initial energy + work in + 1 J·scale)
+  int threads = 0;                 // 0: OpenMP default
+};
+
+class Simulation;
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual const char* name() const = 0;
+  virtual void run(Simulation& sim) = 0;
+  int every = 1;
+};
+
+// Where the run stands after a step; abnormal states stop the run (after a checkpoint).
+struct StepReport {
+  bool ok = true;
+  std::string problem;  // one line, when !ok
+};
+
+class Simulation {
+ public:
+  Simulation(World world, EngineSettings settings);
+  ~Simulation();
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+  const EngineSettings& settings() const { return settings_; }
+
+  // Inserts a stage before the stage named `before` ("integrate", "time-step check", ...).
+  void insert_before(const std::string& before, std::unique_ptr<Stage> stage);
+  void append(std::unique_ptr<Stage> stage);
+  std::vector<std::string> stage_names() const;
+  Stage* find_stage(const std::string& name);
+
+  // Runs one step. Throws SimError on an abnormal state (NaN, energy blow-up, unstable step under
+  // the `stop` policy) — the caller writes a checkpoint first: the state is the one before the step.
+  void step();
+  // The a-priori critical time step: min over dynamic bodies of 2 sqrt(m / (k_v A + k_s)) with
+  // A = (4/3) pi r_eq^2 (more than any cross-section of the rock) and the stiffest pair law of its
+  // material; with k_s small, twice Yade's estimate sqrt(rho r_eq / k_v). Infinite without bodies.
+  double a_priori_dt() const;
+  // Critical step from the current contacts: min over bodies of 2 sqrt(m / sum k), k = k_v A_contact.
+  double contact_dt() const { return contact_dt_s; }
+  int real_contacts() const;
+  // Messages about adapted/unsafe time steps (one line each), collected for the run's summary.
+  std::vector<std::string>& notices() { return notices_; }
+  // Every pipeline stage asks for a rebuild of the contact list through this.
+  void request_contact_rebuild() { ++world_.topology_version; }
+  void update_energy();  // recomputes the stored energies of the ledger from the current state
+
+  // Shared between the stages of a step:
+  double contact_dt_s = std::numeric_limits<double>::infinity();  // last critical-step estimate
+  bool estimate_areas = false;  // the contact law estimates contact areas this step (check steps)
+
+ private:
+  std::vector<std::string> notices_;
+  World world_;
+  EngineSettings settings_;
+  std::vector<std::unique_ptr<Stage>> stages_;
+};
+
+}  // namespace ballast::sim

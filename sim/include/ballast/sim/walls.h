@@ -1,0 +1,35 @@
+// Walls as exact solids, so that rock–wall contacts use the same exact overlap as rock–rock ones.
+//
+// A triangular facet (vertices counter-clockwise seen from the side the rocks are on) becomes the
+// solid behind it: the triangle extruded against its normal by `thickness_m`, its side faces
+// perpendicular to the facet, or — where an edge is shared with another facet of the same wall set —
+// on the plane that bisects the two facets, so that neighbouring facets' solids meet without gap or
+// overlap. A rock pressing into a facet therefore sees exactly the steel behind that facet; the
+// contact normal is the facet's plane normal (the least-squares plane through the surface crossing
+// of a flat face is that face's plane). No facet "thickness" enters the force: only the overlap
+// volume does, and the thickness only bounds how deep a rock may go before it would pass through.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "ballast/shape/convex_polyhedron.h"
+
+namespace ballast::sim {
+
+struct Facet {
+  std::array<Vec3, 3> v;  // counter-clockwise seen from the front (the rocks' side)
+  Vec3 normal() const { return (v[1] - v[0]).cross(v[2] - v[0]).normalized(); }
+};
+
+// Solids behind each facet of a set (edges shared between facets of the set are bisected).
+std::vector<ConvexPolyhedron> facet_solids(const std::vector<Facet>& facets, double thickness_m);
+
+// The regular prism tube made of triangles: `segments` rectangular sides (two triangles each) of a
+// prism whose corners lie on the circle of radius `corner_radius_m` (as Yade's facetCylinder), axis
+// along z from z0 to z0 + height, normals pointing inwards. The first corner is at angle 0.
+std::vector<Facet> prism_tube_facets(double corner_radius_m, double height_m, int segments, double z0_m = 0.0);
+
+// A square of side `size_m` centred on `centre` with outward normal `normal`, as two triangles.
+std::vector<Facet> square_facets(const Vec3& centre, const Vec3& normal, double size_m);
+
+}  // namespace ballast::sim

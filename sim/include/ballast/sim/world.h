@@ -1,0 +1,63 @@
+// The state of a simulation: materials, bodies (with their placed geometry), contacts, clock and
+// energy ledger. Stages of the step pipeline (engine.h) read and change it; a checkpoint saves it.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "ballast/sim/body.h"
+#include "ballast/sim/contact.h"
+#include "ballast/sim/material.h"
+
+namespace ballast::sim {
+
+// Running energy account (J). Stored energies are values now; the others accumulate from the start.
+// Balance: kinetic + potential + normal + shear + damped + friction - work_driven - work_gravity_ref
+// stays constant up to the integration error; `residual()` is the drift relative to the largest term.
+struct EnergyLedger {
+  double kinetic_J = 0.0;         // translational + rotational, dynamic bodies
+  double potential_J = 0.0;       // gravity, -m g·x summed (reference: the origin)
+  double normal_elastic_J = 0.0;  // stored by normal forces in current contacts
+  double shear_elastic_J = 0.0;   // |F_s|^2 / (2 k_s) over current contacts
+  double damping_J = 0.0;         // dissipated by Cundall damping, cumulative
+  double friction_J = 0.0;        // dissipated by Coulomb sliding, cumulative
+  double driven_work_J = 0.0;     // done on the bodies by driven bodies, cumulative
+  double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
+  double initial_total_J = 0.0;   // total at step 0
+  double total() const {
+    return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J;
+  }
+  double residual() const;
+};
+
+class World {
+ public:
+  MaterialTable materials;
+  std::vector<Body> bodies;
+  std::vector<Placement> placements;  // parallel to bodies
+  std::vector<Contact> contacts;      // candidate pairs, sorted by (a, b)
+  // Per body, its contacts in ascending contact order: contact_refs[contact_start[i] .. [i+1]) holds
+  // 2 k + (1 if the body is contact k's b). Rebuilt with the contact list.
+  std::vector<int> contact_start, contact_refs;
+  double time_s = 0.0;
+  std::int64_t step = 0;
+  double dt_s = 0.0;
+  EnergyLedger energy;
+  // Bumped whenever bodies are added, removed or replaced: the broad phase rebuilds, and every
+  // contact keyed on a body that no longer exists is dropped.
+  std::uint64_t topology_version = 0;
+  std::int64_t next_id = 0;
+
+  // Adds a body (id assigned when b.id < 0 or already taken ... ids are always assigned here).
+  int add(Body b);
+  // Replaces body i by `b` (new id), e.g. a parent by its first fragment.
+  void replace(int i, Body b);
+  // Removes the bodies for which `drop` is true; returns how many. Their contacts are dropped.
+  int remove_if(const std::function<bool(const Body&)>& drop);
+  int dynamic_count() const;
+  double dynamic_mass_kg() const;
+  // Smallest r_eq over dynamic bodies (m); 0 if none.
+  double min_dynamic_r_eq() const;
+};
+
+}  // namespace ballast::sim

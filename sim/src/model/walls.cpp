@@ -73,6 +73,20 @@ std::vector<Facet> prism_tube_facets(double corner_radius_m, double height_m, in
   return out;
 }
 
+std::vector<Facet> prism_cap_facets(double corner_radius_m, int segments, double z_m, bool facing_up) {
+  if (!(corner_radius_m > 0.0)) throw SimError("cap radius: expected a positive length in m");
+  if (segments < 3) throw SimError("cap segments: expected at least 3 sides");
+  std::vector<Facet> out;
+  const Vec3 centre(0.0, 0.0, z_m);
+  for (int k = 0; k < segments; ++k) {
+    const double t0 = 2.0 * M_PI * k / segments, t1 = 2.0 * M_PI * (k + 1) / segments;
+    const Vec3 a(corner_radius_m * std::cos(t0), corner_radius_m * std::sin(t0), z_m);
+    const Vec3 b(corner_radius_m * std::cos(t1), corner_radius_m * std::sin(t1), z_m);
+    out.push_back(facing({{centre, a, b}}, facing_up ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ())));
+  }
+  return out;
+}
+
 std::vector<Facet> square_facets(const Vec3& centre, const Vec3& normal, double size_m) {
   if (!(size_m > 0.0)) throw SimError("wall size: expected a positive length in m");
   const Vec3 n = normal.normalized();

@@ -10,4 +10,11 @@ class SimError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A run that started and then had to stop (NaN, energy blow-up, unstable step under `stop`); the
+// state before the failing step has been saved. Input errors are plain SimErrors.
+class RunStopped : public SimError {
+ public:
+  using SimError::SimError;
+};
+
 }  // namespace ballast::sim

@@ -29,6 +29,10 @@ std::vector<ConvexPolyhedron> facet_solids(const std::vector<Facet>& facets, dou
 // along z from z0 to z0 + height, normals pointing inwards. The first corner is at angle 0.
 std::vector<Facet> prism_tube_facets(double corner_radius_m, double height_m, int segments, double z0_m = 0.0);
 
+// The polygon closing that prism at height z (a fan of triangles from the axis), normal +z when
+// `facing_up` (a floor), else -z (a lid). Its rim edges coincide with the tube's, so they are bisected.
+std::vector<Facet> prism_cap_facets(double corner_radius_m, int segments, double z_m, bool facing_up = true);
+
 // A square of side `size_m` centred on `centre` with outward normal `normal`, as two triangles.
 std::vector<Facet> square_facets(const Vec3& centre, const Vec3& normal, double size_m);
 

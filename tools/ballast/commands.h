@@ -9,6 +9,7 @@ extern const Command kExport;
 extern const Command kMakeScans;
 extern const Command kConvert;
 extern const Command kGenerate;
+extern const Command kSimulate;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

@@ -39,7 +39,12 @@ std::vector<YadeBody> read_yade_text(const std::string& path) {
       }
     }
     std::string where = path + ":" + std::to_string(header_line) + ": " + body;
-    bodies.push_back({static_cast<int>(id), with_file_context(where, [&] { return ConvexPolyhedron::from_points(vertices); })});
+    // The hull's faces are then passed through from_mesh, as the native reader does, so that the
+    // same pack read from either format is the same polyhedra bit for bit (same fitted planes).
+    bodies.push_back({static_cast<int>(id), with_file_context(where, [&] {
+                        const auto hull = ConvexPolyhedron::from_points(vertices);
+                        return ConvexPolyhedron::from_mesh(hull.vertices(), hull.faces());
+                      })});
   }
   return bodies;
 }

@@ -4,6 +4,8 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
+
 #include "ballast/shape/convex_polyhedron.h"
 
 namespace ballast {
@@ -45,7 +47,27 @@ ConvexPolyhedron ConvexPolyhedron::from_points(std::span<const Vec3> points) {
     for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) loop.push_back(index[v.idx()]);
     faces.push_back(std::move(loop));
   }
-  return from_mesh(std::move(vertices), faces);  // merges coplanar hull triangles into polygons
+  // CGAL's output order varies between calls in one process (its internal state carries over), so
+  // the result is put in a canonical order: vertices sorted lexicographically, each face loop
+  // starting at its smallest vertex, faces sorted. The same points then give the same polyhedron
+  // bit for bit, which a DEM run needs to be reproducible.
+  std::vector<int> order(vertices.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::lexicographical_compare(vertices[a].data(), vertices[a].data() + 3, vertices[b].data(), vertices[b].data() + 3);
+  });
+  std::vector<int> rank(vertices.size());
+  std::vector<Vec3> sorted(vertices.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    rank[order[i]] = static_cast<int>(i);
+    sorted[i] = vertices[order[i]];
+  }
+  for (auto& loop : faces) {
+    for (int& v : loop) v = rank[v];
+    std::rotate(loop.begin(), std::min_element(loop.begin(), loop.end()), loop.end());
+  }
+  std::sort(faces.begin(), faces.end());
+  return from_mesh(std::move(sorted), faces);  // merges coplanar hull triangles into polygons
 }
 
 }  // namespace ballast

@@ -221,6 +221,21 @@ ConvexPolyhedron ConvexPolyhedron::from_mesh(std::vector<Vec3> vertices, const s
   return p;
 }
 
+ConvexPolyhedron ConvexPolyhedron::restore(std::vector<Vec3> vertices, const std::vector<std::vector<int>>& faces,
+                                           std::vector<Plane> planes) {
+  check_topology(vertices, faces);
+  if (planes.size() != faces.size()) throw GeometryError("restore: one plane per face expected");
+  ConvexPolyhedron p;
+  p.vertices_ = std::move(vertices);
+  for (const auto& loop : faces) {
+    p.face_indices_.insert(p.face_indices_.end(), loop.begin(), loop.end());
+    p.face_start_.push_back(static_cast<int>(p.face_indices_.size()));
+  }
+  p.planes_ = std::move(planes);
+  p.finish(true, true);
+  return p;
+}
+
 ConvexPolyhedron ConvexPolyhedron::from_clipped(std::vector<Vec3> vertices, std::vector<std::vector<int>> faces,
                                                 std::vector<Plane> face_planes) {
   // Weld the ends of edges shorter than the tolerance (rounding leaves such pairs near coincident

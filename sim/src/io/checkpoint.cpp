@@ -120,6 +120,10 @@ void write_checkpoint(const World& w, const std::string& path) {
       for (int x : p.face_start()) o.pod<std::int32_t>(x);
       o.pod<std::uint64_t>(p.face_indices().size());
       for (int x : p.face_indices()) o.pod<std::int32_t>(x);
+      for (const Plane& pl : p.planes()) {  // kept exactly: refitting them would change the last bits
+        o.vec(pl.n);
+        o.pod(pl.d);
+      }
     }
     o.pod<std::uint64_t>(w.bodies.size());
     for (const Body& b : w.bodies) {
@@ -205,8 +209,13 @@ World read_checkpoint(const std::string& path) {
       if (start[f] < 0 || start[f + 1] < start[f] || start[f + 1] > static_cast<int>(idx.size())) in.bad("face table");
       faces.emplace_back(idx.begin() + start[f], idx.begin() + start[f + 1]);
     }
+    std::vector<Plane> planes(faces.size());
+    for (auto& pl : planes) {
+      pl.n = in.vec();
+      pl.d = in.pod<double>();
+    }
     try {
-      shapes.push_back(Shape::make(ConvexPolyhedron::from_mesh(std::move(v), faces)));
+      shapes.push_back(Shape::make(ConvexPolyhedron::restore(std::move(v), faces, std::move(planes))));
     } catch (const std::exception& err) {
       in.bad(std::string("shape ") + std::to_string(i) + ": " + err.what());
     }

@@ -348,9 +348,34 @@ Scene read_scene(const std::string& path) {
     const Vec3 tr = t.vec3("translate", Vec3::Zero(), e, "m");
     const Vec3 v = t.vec3("velocity", Vec3::Zero(), e, "m/s");
     const Vec3 om = t.vec3("angular_velocity", Vec3::Zero(), e, "rad/s");
+    // Optional lattice: the k-th shape's centroid goes to origin + spacing (i, j, l), filling rows of
+    // `columns` = [nx, ny] first (shape files hold rocks at arbitrary places, e.g. all at the origin).
+    const bool lattice = t.raw().get("lattice_spacing") != nullptr;
+    double spacing = 0.0;
+    Vec3 origin = Vec3::Zero();
+    std::int64_t nx = 1, ny = 1;
+    if (lattice) {
+      spacing = t.positive("lattice_spacing", 0.0, e, "m");
+      origin = t.vec3("lattice_origin", Vec3::Zero(), e, "m");
+      const toml::node* n = t.node("lattice_columns");
+      const toml::array* a = n ? n->as_array() : nullptr;
+      if (!a || a->size() != 2 || !a->get(0)->is_integer() || !a->get(1)->is_integer() ||
+          a->get(0)->as_integer()->get() < 1 || a->get(1)->as_integer()->get() < 1)
+        t.fail(n, "lattice_columns", "expected two positive integers [nx, ny]");
+      nx = a->get(0)->as_integer()->get();
+      ny = a->get(1)->as_integer()->get();
+      e["lattice_columns"] = {nx, ny};
+    }
     t.finish();
     try {
+      const size_t first = w.bodies.size();
       e["count"] = add_bodies_from_file(w, file, mat, kind, tr, v, om);
+      if (lattice)
+        for (size_t k = first; k < w.bodies.size(); ++k) {
+          const auto i = static_cast<std::int64_t>(k - first);
+          w.bodies[k].x = origin + tr + spacing * Vec3(double(i % nx), double((i / nx) % ny), double(i / (nx * ny)));
+          w.placements[k].update(w.bodies[k]);
+        }
     } catch (const std::exception& err) {
       t.fail(nullptr, "file", err.what());
     }

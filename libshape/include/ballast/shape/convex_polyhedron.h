@@ -96,6 +96,12 @@ class ConvexPolyhedron {
     return max_plane_distance(x) <= rel_tol * length_scale();
   }
 
+  // Restores a polyhedron saved with its planes (checkpoints): vertices, face loops and planes are
+  // kept exactly as given (no merging or refitting), then validated like from_mesh, so that a saved
+  // and restored polyhedron is bit for bit the original.
+  static ConvexPolyhedron restore(std::vector<Vec3> vertices, const std::vector<std::vector<int>>& faces,
+                                  std::vector<Plane> planes);
+
   // Builds from already-consistent data produced inside the library (clipping results). Welds
   // vertices closer than the tolerance, drops degenerate faces, then validates like from_mesh.
   static ConvexPolyhedron from_clipped(std::vector<Vec3> vertices, std::vector<std::vector<int>> faces,

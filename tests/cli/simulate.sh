@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# End-to-end: `ballast simulate` runs a scene of generated rocks settling in a box of plane walls,
+# writes its outputs, restarts bit for bit from a checkpoint, and refuses bad scenes in one line.
+set -euo pipefail
+ballast=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$ballast" simulate --help | grep -q 'usage: ballast simulate' || fail "simulate --help"
+"$ballast" generate --count 18 --grading 8/11 --seed 3 --out "$tmp/rocks" >/dev/null
+
+write_scene() {  # $1 file, $2 extra text appended to [engine]
+  cat > "$1" <<EOT
+[engine]
+damping = 0.5
+threads = 1
+$2
+[run]
+steps = 3000
+[output]
+probe_every = 250
+vtk_every = 1500
+[[material]]
+name = "rock"
+kv = 2e9
+ks = 2e5
+[[material]]
+name = "steel"
+kv = 2e9
+ks = 2e5
+crushable = false
+[[walls]]
+type = "plane"
+material = "steel"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+size = 0.1
+[[walls]]
+type = "plane"
+material = "steel"
+point = [-0.03, 0.0, 0.05]
+normal = [1.0, 0.0, 0.0]
+size = 0.1
+[[walls]]
+type = "plane"
+material = "steel"
+point = [0.03, 0.0, 0.05]
+normal = [-1.0, 0.0, 0.0]
+size = 0.1
+[[walls]]
+type = "plane"
+material = "steel"
+point = [0.0, -0.03, 0.05]
+normal = [0.0, 1.0, 0.0]
+size = 0.1
+[[walls]]
+type = "plane"
+material = "steel"
+point = [0.0, 0.03, 0.05]
+normal = [0.0, -1.0, 0.0]
+size = 0.1
+[[bodies]]
+file = "$tmp/rocks/rocks.shapes.json"
+material = "rock"
+lattice_spacing = 0.016
+lattice_origin = [-0.016, -0.016, 0.012]
+lattice_columns = [3, 3]
+EOT
+}
+write_scene "$tmp/box.toml" ""
+out=$("$ballast" simulate "$tmp/box.toml" --out "$tmp/run")
+echo "$out" | grep -q '18 particles, 3000 steps' || fail "summary line: $out"
+for f in summary.json probes.csv checkpoint.bin vtk/bodies.pvd vtk/contacts.pvd vtk/walls.vtp; do
+  [ -s "$tmp/run/$f" ] || fail "missing $f"
+done
+[ "$(ls "$tmp/run/vtk" | grep -c '^bodies_.*\.vtp$')" -eq 3 ] || fail "expected frames at steps 0, 1500, 3000"
+python3 - "$tmp/run" <<'EOT' || fail "summary.json / probes.csv content"
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["status"] == "finished" and s["particles"] == 18 and s["steps"] == 3000, s["status"]
+assert s["steps_per_s"] > 0 and s["wall_s"] > 0 and s["mean_real_contacts"] > 0
+assert s["settings"]["engine"]["damping"] == 0.5 and s["settings"]["engine"]["verlet_margin"] == 0.1  # defaults echoed
+assert abs(s["energy_J"]["balance_residual_relative"]) < 1e-2, s["energy_J"]
+assert s["energy_J"]["damping_dissipated"] > 0
+rows = list(csv.DictReader(open(d + "/probes.csv")))
+assert len(rows) == 13 and rows[-1]["step"] == "3000", len(rows)
+# The rocks fall onto the floor: by the end the walls carry a downward force, at most the weight.
+assert float(rows[-1]["walls_fz_N"]) < 0
+EOT
+
+# Restart: 1500 steps, then on from the checkpoint to 3000, equals the uninterrupted run bit for bit.
+"$ballast" simulate "$tmp/box.toml" --out "$tmp/half" --steps 1500 >/dev/null
+"$ballast" simulate "$tmp/box.toml" --out "$tmp/rest" --restart "$tmp/half/checkpoint.bin" >/dev/null
+cmp -s "$tmp/run/checkpoint.bin" "$tmp/rest/checkpoint.bin" || fail "restart differs from the uninterrupted run"
+# And the thread count changes nothing.
+"$ballast" simulate "$tmp/box.toml" --out "$tmp/two" --threads 2 >/dev/null
+cmp -s "$tmp/run/checkpoint.bin" "$tmp/two/checkpoint.bin" || fail "two threads differ from one"
+
+# Bad scenes: one line naming the file, line and key; exit code 2; no output directory written.
+expect_bad() {  # $1 scene, $2 expected text
+  set +e
+  msg=$("$ballast" simulate "$1" --out "$tmp/bad" 2>&1 >/dev/null)
+  code=$?
+  set -e
+  [ $code -eq 2 ] || fail "exit code $code for $1: $msg"
+  [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
+  echo "$msg" | grep -qF -- "$2" || fail "expected '$2' in: $msg"
+  [ ! -e "$tmp/bad/summary.json" ] || fail "output written for a bad scene"
+}
+write_scene "$tmp/b1.toml" "dampingg = 0.3"
+expect_bad "$tmp/b1.toml" "b1.toml:4: engine.dampingg: unknown key"
+write_scene "$tmp/b2.toml" ""; sed -i '0,/kv = 2e9/s//kv = -2e9/' "$tmp/b2.toml"
+expect_bad "$tmp/b2.toml" "kv: expected a positive normal volumetric stiffness"
+write_scene "$tmp/b3.toml" ""; sed -i '0,/ks = 2e5/s//ks = 2e5\nfriction_deg = 95/' "$tmp/b3.toml"
+expect_bad "$tmp/b3.toml" "friction_deg: expected a friction angle from 0 to below 90"
+write_scene "$tmp/b4.toml" "dt = 0.01"
+expect_bad "$tmp/b4.toml" "above the a-priori critical time step"
+write_scene "$tmp/b5.toml" ""; sed -i 's/lattice_spacing = 0.016/lattice_spacing = 0.004/' "$tmp/b5.toml"
+expect_bad "$tmp/b5.toml" "overlap by more than 1 % of the smaller volume"
+write_scene "$tmp/b6.toml" ""; sed -i 's|rocks/rocks.shapes.json|rocks/none.shapes.json|' "$tmp/b6.toml"
+expect_bad "$tmp/b6.toml" "none.shapes.json"
+printf '[engine\ndamping = 0.3\n' > "$tmp/b7.toml"
+expect_bad "$tmp/b7.toml" "b7.toml:1:"
+echo "simulate: all checks passed"

@@ -152,7 +152,10 @@ Vec3 fit_contact_normal(const std::vector<CrossingSegment>& segments, const Vec3
     const Vec3 p = s.a - c, q = s.b - c;
     cov += l * ((p * p.transpose() + q * q.transpose()) / 3.0 + (p * q.transpose() + q * p.transpose()) / 6.0);
   }
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(cov);
+  // The closed-form 3x3 solver: several times faster than the iterative one, and accurate here
+  // because a plane is only accepted when the smallest spread is well separated (below).
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(cov);
   const Vec3 ev = eig.eigenvalues();
   // A plane needs two clearly non-zero spreads and a clearly smaller third.
   if (!(ev(1) > 1e-12 * ev(2)) || !(ev(0) < 0.5 * ev(1))) return fallback;

@@ -35,7 +35,8 @@ double loop_area(const std::vector<CrossingSegment>& segs) {
     const Vec3 p = s.a - c, q = s.b - c;
     cov += l * ((p * p.transpose() + q * q.transpose()) / 3.0 + (p * q.transpose() + q * p.transpose()) / 6.0);
   }
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(cov, Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  eig.computeDirect(cov, Eigen::EigenvaluesOnly);
   const Vec3 ev = eig.eigenvalues().cwiseMax(0.0);
   return 2.0 * M_PI * std::sqrt(ev(1) * ev(2)) / total;
 }

@@ -9,6 +9,8 @@ extern const Command kExport;
 extern const Command kMakeScans;
 extern const Command kConvert;
 extern const Command kGenerate;
+extern const Command kStats;
+extern const Command kCompare;
 extern const Command kSimulate;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 

@@ -97,7 +97,8 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
   // atan2, which would dominate the walk.
   auto position = [](double x, double y) {
     const double r = x / (std::abs(x) + std::abs(y));
-    return 2.0 - std::copysign(1.0 + r, y);  // 1 - r for y >= 0, 3 + r below: branch-free
+    // y + 0.0 turns -0 into +0: a direction exactly at A (a tie in support, as on a box) is at 0, not 4.
+    return 2.0 - std::copysign(1.0 + r, y + 0.0);  // 1 - r for y >= 0, 3 + r below: branch-free
   };
   // Each antipodal pair is crossed twice, at c on one edge's arc and at -c on the other's, so only
   // the part of every arc with c_z >= 0 is walked (from an endpoint in that half-space), halving

@@ -29,6 +29,23 @@ void BM_GenerateRocks(benchmark::State& state) {
 }
 BENCHMARK(BM_GenerateRocks)->Arg(20000)->Unit(benchmark::kMillisecond);
 
+// The same with corner chipping (chipping.h): argument = mean chips per rock, depth 0.05..0.2 r_eq.
+void BM_GenerateRocksChipped(benchmark::State& state) {
+  GeneratorSettings s;
+  s.count = 5000;
+  s.form = parse_form_spec("mixed:0.3");
+  s.hard_core_ratio = 0.6;
+  s.chips.mean_count = static_cast<double>(state.range(0));
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    s.seed = seed++;
+    auto rocks = generate_rocks(s);
+    benchmark::DoNotOptimize(rocks.data());
+  }
+  state.SetItemsProcessed(state.iterations() * s.count);
+}
+BENCHMARK(BM_GenerateRocksChipped)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
+
 // Nuclei and voro++ cells only (the floor under the whole generator).
 void BM_VoronoiCells(benchmark::State& state) {
   Rng rng(2);

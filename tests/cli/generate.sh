@@ -36,9 +36,10 @@ EOT
 
 # --match: distances before and after, settings found, all recorded.
 "$ballast" generate --count 60 --form flat --hard-core 0.3 --seed 9 --out "$tmp/target" >/dev/null
-out=$("$ballast" generate --count 20 --match "$tmp/target/rocks.shapes.json" --seed 2 --out "$tmp/fit")
+out=$("$ballast" generate --count 20 --match "$tmp/target/rocks.shapes.json" --match-evaluations 30 --seed 2 --out "$tmp/fit")
 echo "$out" | grep -q 'settings found: hard-core ratio' || fail "--match summary: $out"
-echo "$out" | grep -Eq '^  flatness +[0-9.]+ +[0-9.]+$' || fail "--match table: $out"
+echo "$out" | grep -Eq '^  flatness +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+$' || fail "--match table: $out"
+echo "$out" | grep -q 'counts after the filter: faces smaller than 1 %' || fail "--match filter line: $out"
 python3 - "$tmp/fit/rocks.shapes.json" <<'EOT' || fail "--match provenance"
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -47,7 +48,27 @@ assert m["total_after"] <= m["total_before"], m
 assert set(m["distance_after"]) == {"faces", "vertices", "face_area_fraction", "face_angle", "dihedral_angle",
                                     "elongation", "flatness"}, m
 assert m["settings_after"]["hard_core_ratio"] == s["provenance"]["generator"]["hard_core_ratio"]
+assert m["settings_after"]["chip_mean_count"] == s["provenance"]["generator"]["chipping"]["mean_count"]
+assert set(m["check"]["distance_after"]) == set(m["distance_after"]), m
+assert m["filter"]["min_face_area_fraction"] == 0.01 and m["filter"]["min_edge_length_over_r_eq"] == 0.05, m
 assert len(s["shapes"]) == 20
+EOT
+
+# Chipping: recorded in the provenance, a chip count per rock, more faces than without, reproducible.
+"$ballast" generate --count 30 --chips 8 --chip-spread 0.5 --chip-depth 0.1/0.3 --seed 4 --out "$tmp/chip" >/dev/null
+"$ballast" generate --count 30 --chips 8 --chip-spread 0.5 --chip-depth 0.1/0.3 --seed 4 --out "$tmp/chip2" >/dev/null
+cmp -s "$tmp/chip/rocks.shapes.json" "$tmp/chip2/rocks.shapes.json" || fail "chipping: same seed, different bytes"
+"$ballast" generate --count 30 --seed 4 --out "$tmp/nochip" >/dev/null
+python3 - "$tmp/chip/rocks.shapes.json" "$tmp/nochip/rocks.shapes.json" <<'EOT' || fail "chipping provenance / faces"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+c = a["provenance"]["generator"]["chipping"]
+assert c["mean_count"] == 8 and c["count_spread"] == 0.5 and c["depth_over_r_eq_uniform"] == [0.1, 0.3], c
+assert b["provenance"]["generator"]["chipping"]["mean_count"] == 0
+assert all("chips" in x["attributes"] for x in a["shapes"]) and not any("chips" in x["attributes"] for x in b["shapes"])
+assert sum(x["attributes"]["chips"] for x in a["shapes"]) == a["provenance"]["result"]["chips"]["cut"]
+fa = sum(len(x["faces"]) for x in a["shapes"]); fb = sum(len(x["faces"]) for x in b["shapes"])
+assert fa > fb + 30 * 3, (fa, fb)
 EOT
 
 expect_error() {  # expected-code pattern command...
@@ -70,6 +91,16 @@ expect_error 2 "--match: " "$ballast" generate --count 5 --match "$tmp/broken.sh
 expect_error 2 "--match: searches one form class" "$ballast" generate --count 5 --form mixed:0.5 --match "$tmp/target/rocks.shapes.json" --out "$tmp/e"
 expect_error 2 "exactly one of --count N and --mass KG" "$ballast" generate --out "$tmp/e"
 expect_error 2 "--hard-core" "$ballast" generate --count 5 --hard-core 0.95 --out "$tmp/e"
+expect_error 2 "--chips: expected a mean number of chips" "$ballast" generate --count 5 --chips -1 --out "$tmp/e"
+expect_error 2 "--chips: expected a mean number of chips" "$ballast" generate --count 5 --chips 61 --out "$tmp/e"
+expect_error 2 "--chip-spread: expected 0 to 1" "$ballast" generate --count 5 --chips 3 --chip-spread 2 --out "$tmp/e"
+expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --chip-depth 0/0.2 --out "$tmp/e"
+expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --chip-depth 0.1/1 --out "$tmp/e"
+expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --chip-depth 0.3/0.2 --out "$tmp/e"
+expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --chip-depth 0.2 --out "$tmp/e"
+expect_error 2 "--min-face-fraction: expected" "$ballast" generate --count 5 --min-face-fraction -0.1 --out "$tmp/e"
+expect_error 2 "--min-edge-ratio: expected" "$ballast" generate --count 5 --min-edge-ratio 1 --out "$tmp/e"
+expect_error 2 "--match-evaluations: expected 1 to" "$ballast" generate --count 5 --match-evaluations 0 --out "$tmp/e"
 expect_error 2 "--out DIR is required" "$ballast" generate --count 5
 [ ! -e "$tmp/e" ] || fail "a failed run created its output directory"
 echo "generate: all checks passed"

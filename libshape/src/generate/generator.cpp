@@ -46,6 +46,7 @@ void validate_settings(const GeneratorSettings& s) {
                                 io::exact_decimal(s.sieve_lower_m * 1e3) + " mm / " +
                                 io::exact_decimal(s.sieve_upper_m * 1e3) + " mm");
   validate_form_spec(s.form);
+  validate_chip_settings(s.chips);
   if (!(s.hard_core_ratio >= 0.0 && s.hard_core_ratio <= kMaxHardCoreRatio))
     throw std::invalid_argument("hard-core ratio: expected 0 to 0.85, got " + io::exact_decimal(s.hard_core_ratio));
   if (!(s.density_kg_m3 > 0.0) || !std::isfinite(s.density_kg_m3))
@@ -72,6 +73,7 @@ nlohmann::json to_json(const GeneratorSettings& s) {
       {"hard_core_ratio", s.hard_core_ratio},
       {"hard_core_process", "random sequential addition, periodic cube, unit number density"},
       {"rotation", "uniform (Haar) random rotation"},
+      {"chipping", to_json(s.chips)},
       {"density_kg_m3", s.density_kg_m3},
       {"batch_nuclei", s.batch_nuclei},
       {"reject", {{"min_vertices", s.min_vertices}, {"min_thickness_ratio_S_over_L", s.min_thickness_ratio}}},
@@ -94,6 +96,7 @@ nlohmann::json GeneratorReport::to_json() const {
             {"invalid_mesh", rejected_invalid_mesh},
             {"outside_grading", rejected_grading}}},
           {"forms", {{"equant", equant}, {"flat", flat}, {"elongated", elongated}}},
+          {"chips", {{"cut", chips}, {"faces_kept", chip_faces}}},
           {"total_mass_kg", total_mass_kg}};
 }
 
@@ -108,6 +111,7 @@ std::vector<GeneratedRock> generate_rocks(const GeneratorSettings& s, GeneratorR
   auto done = [&] { return s.count > 0 ? report.accepted >= s.count : report.total_mass_kg >= s.mass_kg; };
 
   std::vector<Vec3> p;
+  std::vector<Chip> chip_list;
   while (!done()) {
     if (report.cells_drawn > 10000 + 100 * report.accepted)
       throw GeometryError("generator: " + std::to_string(report.cells_drawn) + " cells drawn but only " +
@@ -131,28 +135,60 @@ std::vector<GeneratedRock> generate_rocks(const GeneratorSettings& s, GeneratorR
       const double target_m = lo + (hi - lo) * uniform01(rng);
       const Mat3 map = rotation.toRotationMatrix() * form_scaling(principal_axes_longest_first(p, cell.faces), form);
       for (Vec3& x : p) x = map * x;
-      const SieveBox box = minimal_width_box(p, cell.faces);
-      if (box.small_m < s.min_thickness_ratio * box.large_m) {
-        ++report.rejected_sliver;
-        return true;
+      // Chip draws: a stream of their own per cell, so the main stream (and every rock's cell, form,
+      // rotation and size) is the same whatever the chip settings.
+      int chips = 0, chip_faces = 0;
+      if (s.chips.enabled()) {
+        ChipStream stream(s.seed, static_cast<std::uint64_t>(report.cells_drawn - 1));
+        chips = draw_chip_count(s.chips, stream);
+        chip_list.resize(static_cast<size_t>(chips));
+        for (Chip& c : chip_list) c = draw_chip(s.chips, stream);
       }
-      const double scale = target_m / box.intermediate_m;
-      for (Vec3& x : p) x *= scale;
       GeneratedRock rock;
-      try {
-        rock.shape = ConvexPolyhedron::from_mesh(p, cell.faces);
-      } catch (const GeometryError&) {
-        ++report.rejected_invalid_mesh;
-        return true;
+      SieveBox box;
+      if (chips == 0) {
+        box = minimal_width_box(p, cell.faces);
+        if (box.small_m < s.min_thickness_ratio * box.large_m) {
+          ++report.rejected_sliver;
+          return true;
+        }
+        const double scale = target_m / box.intermediate_m;
+        for (Vec3& x : p) x *= scale;
+        try {
+          rock.shape = ConvexPolyhedron::from_mesh(p, cell.faces);
+        } catch (const GeometryError&) {
+          ++report.rejected_invalid_mesh;
+          return true;
+        }
+        rock.sieve_size_m = box.intermediate_m * scale;
+      } else {
+        ConvexPolyhedron chipped;
+        try {
+          chipped = chip_corners(ConvexPolyhedron::from_mesh(p, cell.faces), chip_list, &chip_faces);
+          chipped = chipped.translated(-chipped.centroid());
+        } catch (const GeometryError&) {
+          ++report.rejected_invalid_mesh;
+          return true;
+        }
+        box = minimal_width_box(chipped);
+        if (box.small_m < s.min_thickness_ratio * box.large_m) {
+          ++report.rejected_sliver;
+          return true;
+        }
+        const double scale = target_m / box.intermediate_m;
+        rock.shape = chipped.scaled(Vec3::Constant(scale));
+        rock.sieve_size_m = box.intermediate_m * scale;
       }
       // The sieve size scales exactly with the rock, so it is not recomputed on the final shape (that
       // would double the box's cost); the targets sit 1e-9 inside the interval to absorb rounding,
       // and the tests recompute it for every rock.
-      rock.sieve_size_m = box.intermediate_m * scale;
       if (!(rock.sieve_size_m >= s.sieve_lower_m && rock.sieve_size_m < s.sieve_upper_m)) {
         ++report.rejected_grading;
         return true;
       }
+      rock.chips = chips;
+      report.chips += chips;
+      report.chip_faces += chip_faces;
       rock.form = form;
       rock.mass_kg = rock.shape.volume() * s.density_kg_m3;
       ++report.accepted;
@@ -180,13 +216,13 @@ io::ShapeSet make_shape_set(const std::vector<GeneratedRock>& rocks, const Gener
   for (size_t i = 0; i < rocks.size(); ++i) {
     const GeneratedRock& r = rocks[i];
     std::snprintf(name, sizeof name, "rock_%06zu", i + 1);
-    set.shapes.push_back({name,
-                          r.shape,
-                          {{"form", form_name(r.form.form)},
-                           {"imposed_elongation_I_over_L", r.form.elongation},
-                           {"imposed_flatness_S_over_I", r.form.flatness},
-                           {"sieve_size_m", r.sieve_size_m},
-                           {"mass_kg", r.mass_kg}}});
+    nlohmann::json attributes = {{"form", form_name(r.form.form)},
+                                 {"imposed_elongation_I_over_L", r.form.elongation},
+                                 {"imposed_flatness_S_over_I", r.form.flatness},
+                                 {"sieve_size_m", r.sieve_size_m},
+                                 {"mass_kg", r.mass_kg}};
+    if (settings.chips.enabled()) attributes["chips"] = r.chips;
+    set.shapes.push_back({name, r.shape, std::move(attributes)});
   }
   return set;
 }

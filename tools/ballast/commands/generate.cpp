@@ -34,6 +34,37 @@ std::pair<double, double> parse_grading_m(const std::string& text) {
   return {lo * 1e-3, hi * 1e-3};
 }
 
+// "0.05/0.2" (fractions of r_eq) -> (lo, hi), 0 < lo <= hi < 1.
+std::pair<double, double> parse_chip_depth(const std::string& text) {
+  const std::string expected =
+      "--chip-depth: expected LO/HI fractions of r_eq with 0 < LO <= HI < 1 (e.g. 0.05/0.2), got '" + text + "'";
+  const auto slash = text.find('/');
+  if (text.empty() || slash == std::string::npos) throw CliError(expected);
+  double lo = 0.0, hi = 0.0;
+  try {
+    lo = parse_number(text.substr(0, slash), "--chip-depth LO");
+    hi = parse_number(text.substr(slash + 1), "--chip-depth HI");
+  } catch (const CliError&) {
+    throw CliError(expected);
+  }
+  if (!(lo > 0.0 && lo <= hi && hi < 1.0)) throw CliError(expected);
+  return {lo, hi};
+}
+
+void print_distance_table(const generate::MatchResult& m) {
+  const bool check = !m.check_before.empty();
+  std::printf("  %-20s %8s %8s%s\n", "statistic", "before", "after", check ? "    check: before    after" : "");
+  for (size_t i = 0; i < m.distance_before.size(); ++i) {
+    std::printf("  %-20s %8.4f %8.4f", m.distance_before[i].name.c_str(), m.distance_before[i].ks,
+                m.distance_after[i].ks);
+    if (check) std::printf("  %15.4f %8.4f", m.check_before[i].ks, m.check_after[i].ks);
+    std::printf("\n");
+  }
+  std::printf("  %-20s %8.4f %8.4f", "sum", m.total_before, m.total_after);
+  if (check) std::printf("  %15.4f %8.4f", m.check_total_before, m.check_total_after);
+  std::printf("\n");
+}
+
 int run(Args& args) {
   generate::GeneratorSettings s;
   const auto count = args.value("count");
@@ -42,6 +73,14 @@ int run(Args& args) {
   const std::string form = args.value_or("form", "equant");
   const std::string out_dir = args.value_or("out", "");
   s.hard_core_ratio = args.number("hard-core", s.hard_core_ratio);
+  s.chips.mean_count = args.number("chips", s.chips.mean_count);
+  s.chips.count_spread = args.number("chip-spread", s.chips.count_spread);
+  const auto chip_depth = args.value("chip-depth");
+  generate::MatchOptions match_options;
+  match_options.filter.min_face_area_fraction =
+      args.number("min-face-fraction", match_options.filter.min_face_area_fraction);
+  match_options.filter.min_edge_length_ratio = args.number("min-edge-ratio", match_options.filter.min_edge_length_ratio);
+  const long match_evaluations = args.integer("match-evaluations", match_options.max_evaluations);
   s.density_kg_m3 = args.number("density", s.density_kg_m3);
   const long seed = args.integer("seed", 1);
   const bool write_off = args.flag("off");
@@ -69,41 +108,65 @@ int run(Args& args) {
         "--hard-core: expected a ratio of the minimum nucleus distance to the mean spacing from 0 to 0.85, got " +
         io::exact_decimal(s.hard_core_ratio));
   if (!(s.density_kg_m3 > 0.0)) throw CliError("--density: expected a positive density in kg/m^3");
+  if (!(s.chips.mean_count >= 0.0 && s.chips.mean_count <= generate::kMaxChipMeanCount))
+    throw CliError("--chips: expected a mean number of chips per rock from 0 to " +
+                   io::exact_decimal(generate::kMaxChipMeanCount) + ", got " + io::exact_decimal(s.chips.mean_count));
+  if (!(s.chips.count_spread >= 0.0 && s.chips.count_spread <= 1.0))
+    throw CliError("--chip-spread: expected 0 to 1, got " + io::exact_decimal(s.chips.count_spread));
+  if (chip_depth) std::tie(s.chips.depth_lo, s.chips.depth_hi) = parse_chip_depth(*chip_depth);
+  if (match_evaluations < 1 || match_evaluations > 100000)
+    throw CliError("--match-evaluations: expected 1 to 100000, got " + std::to_string(match_evaluations));
+  match_options.max_evaluations = static_cast<int>(match_evaluations);
+  if (!(match_options.filter.min_face_area_fraction >= 0.0 && match_options.filter.min_face_area_fraction < 1.0))
+    throw CliError("--min-face-fraction: expected a fraction of the surface from 0 to below 1, got " +
+                   io::exact_decimal(match_options.filter.min_face_area_fraction));
+  if (!(match_options.filter.min_edge_length_ratio >= 0.0 && match_options.filter.min_edge_length_ratio < 1.0))
+    throw CliError("--min-edge-ratio: expected a fraction of r_eq from 0 to below 1, got " +
+                   io::exact_decimal(match_options.filter.min_edge_length_ratio));
   if (seed < 0) throw CliError("--seed: expected a non-negative integer, got " + std::to_string(seed));
   s.seed = static_cast<std::uint64_t>(seed);
   if (out_dir.empty()) throw CliError("--out DIR is required");
   nlohmann::json match_record;
   if (match) {
-    ShapeStatistics target;
+    std::vector<ConvexPolyhedron> target;
     try {
-      for (const auto& e : io::read_shapes_any(*match).shapes) target.add(e.shape);
+      for (auto& e : io::read_shapes_any(*match).shapes) target.push_back(std::move(e.shape));
     } catch (const std::exception& e) {
       throw CliError(std::string("--match: ") + e.what());
     }
-    if (target.rocks() == 0) throw CliError("--match: " + *match + " holds no shapes");
+    if (target.empty()) throw CliError("--match: " + *match + " holds no shapes");
     generate::MatchResult m;
     try {
-      m = generate::match_settings(target, s);
+      m = generate::match_settings(target, s, match_options);
     } catch (const std::invalid_argument& e) {
       throw CliError(std::string("--") + e.what());
     }
-    std::printf("matched %s (%zu rocks) in %d evaluations; Kolmogorov-Smirnov distance per statistic:\n",
-                match->c_str(), target.rocks(), m.evaluations);
-    std::printf("  %-20s %8s %8s\n", "statistic", "before", "after");
-    for (size_t i = 0; i < m.distance_before.size(); ++i)
-      std::printf("  %-20s %8.4f %8.4f\n", m.distance_before[i].name.c_str(), m.distance_before[i].ks,
-                  m.distance_after[i].ks);
-    std::printf("  %-20s %8.4f %8.4f\n", "sum", m.total_before, m.total_after);
-    std::printf("settings found: hard-core ratio %.4f, I/L centre %.4f, S/I centre %.4f (was %.4f, %.4f, %.4f)\n",
-                m.after.hard_core_ratio, m.after.elongation_centre, m.after.flatness_centre, m.before.hard_core_ratio,
-                m.before.elongation_centre, m.before.flatness_centre);
+    std::printf("matched %s (%zu rocks) in %d evaluations of %d rocks; counts after the filter: %s\n",
+                match->c_str(), target.size(), m.evaluations, match_options.rocks_per_evaluation,
+                match_options.filter.text().c_str());
+    std::printf("Kolmogorov-Smirnov distance per statistic (search sample; check: %d other rocks, another seed):\n",
+                match_options.check_rocks);
+    print_distance_table(m);
+    auto describe = [](const generate::GeneratorSettings& g) {
+      const generate::FormDistribution& d = g.form.kind == generate::FormSpec::Kind::flat        ? g.form.flat
+                                            : g.form.kind == generate::FormSpec::Kind::elongated ? g.form.elongated
+                                                                                                 : g.form.equant;
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "hard-core ratio %.4f, I/L %.4f..%.4f, S/I %.4f..%.4f, chips %.3f per rock (spread %.3f), "
+                    "chip depth %.4f..%.4f r_eq",
+                    g.hard_core_ratio, d.elongation.lo, d.elongation.hi, d.flatness.lo, d.flatness.hi,
+                    g.chips.mean_count, g.chips.count_spread, g.chips.depth_lo, g.chips.depth_hi);
+      return std::string(buf);
+    };
+    std::printf("settings found: %s\n  (were %s)\n", describe(m.settings).c_str(), describe(s).c_str());
     const long count_wanted = s.count;
     const double mass_wanted = s.mass_kg;
     s = m.settings;
     s.count = count_wanted, s.mass_kg = mass_wanted;
     match_record = m.to_json();
     match_record["target"] = *match;
-    match_record["target_rocks"] = target.rocks();
+    match_record["target_rocks"] = target.size();
   }
 
   generate::GeneratorReport report;
@@ -145,28 +208,45 @@ const Command kGenerate{
     "generate",
     "random rocks from a hard-core Voronoi tessellation, sized to a sieve interval",
     "usage: ballast generate (--count N | --mass KG) --out DIR [--grading 22/32] [--form F] [--seed S]\n"
-    "                        [--hard-core R] [--density KG_M3] [--off] [--match SET]\n\n"
+    "                        [--hard-core R] [--chips MEAN] [--chip-spread W] [--chip-depth LO/HI]\n"
+    "                        [--density KG_M3] [--off]\n"
+    "                        [--match SET [--min-face-fraction F] [--min-edge-ratio R] [--match-evaluations N]]\n\n"
     "Each rock is one cell of a periodic Voronoi tessellation of nuclei placed with a minimum distance\n"
     "(random sequential addition). The cell is scaled along its principal axes for form, rotated by a\n"
-    "uniformly distributed random rotation and scaled so that its sieve size (the intermediate extent of\n"
-    "its minimal-width box) is uniform in the grading interval: every rock passes the upper sieve and is\n"
-    "retained on the lower. Cells with fewer than 8 vertices or S/L < 0.15 are rejected and counted.\n\n"
+    "uniformly distributed random rotation, optionally chipped at its corners, and scaled so that its sieve\n"
+    "size (the intermediate extent of its minimal-width box) is uniform in the grading interval: every rock\n"
+    "passes the upper sieve and is retained on the lower. Cells with fewer than 8 vertices or S/L < 0.15 are\n"
+    "rejected and counted.\n\n"
     "  --count N         number of rocks; or\n"
     "  --mass KG         total mass (the last rock crosses it)\n"
     "  --grading D/D     sieve interval in mm (default 22/32)\n"
     "  --form F          equant (I/L, S/I ~ U(0.7,1)), flat (S/I ~ U(0.4,0.6)), elongated (I/L ~ U(0.4,0.6)),\n"
     "                    or mixed:RATIO (each rock flat with probability RATIO, else equant). Default equant.\n"
     "  --hard-core R     minimum nucleus distance / mean spacing, 0 to 0.85 (0: Poisson-Voronoi). Default 0.6\n"
+    "  --chips MEAN      corner chipping, MEAN chips per rock on average, 0 to 60 (default 0: none). A chip is\n"
+    "                    a blow from a uniformly random direction u: the plane perpendicular to u, at the chip\n"
+    "                    depth below the rock's farthest point along u, cuts off that corner (a corner of three\n"
+    "                    faces gives one face and two vertices more). The count is Poisson per rock.\n"
+    "  --chip-spread W   0 to 1 (default 0): each rock's Poisson mean is uniform in MEAN*(1-W)..MEAN*(1+W)\n"
+    "  --chip-depth LO/HI  chip depth ~ U(LO, HI) times the rock's r_eq, 0 < LO <= HI < 1 (default 0.05/0.2)\n"
     "  --density KG_M3   for masses (default 2700)\n"
     "  --seed S          mt19937_64 seed (default 1); the same seed gives byte-identical files\n"
     "  --out DIR         writes DIR/rocks.shapes.json (provenance: every setting and the rejection counts;\n"
-    "                    attributes per rock: form, imposed ratios, sieve_size_m, mass_kg)\n"
+    "                    attributes per rock: form, imposed ratios, sieve_size_m, mass_kg, chips when chipping)\n"
     "  --off             also writes DIR/off/<rock>.off\n"
-    "  --match SET       first search the hard-core ratio and the centres of the form class's I/L and S/I\n"
-    "                    ranges so that the rocks match SET on face and vertex counts, face-area fractions,\n"
-    "                    face and dihedral angles, elongation and flatness (Kolmogorov-Smirnov distances,\n"
-    "                    summed; fixed seed); prints and records the distances before and after and the\n"
-    "                    settings found, then generates with them. Needs a single --form class.\n",
+    "  --match SET       first search the hard-core ratio, the form class's I/L and S/I ranges (centres and\n"
+    "                    widths), the chip count, spread and depth so that the rocks match SET on face and vertex\n"
+    "                    counts, face-area fractions, face and dihedral angles, elongation and flatness\n"
+    "                    (Kolmogorov-Smirnov distances, summed; fixed seed; the search starts from the other\n"
+    "                    options); prints and records the distances before and after, on the search sample and\n"
+    "                    on an independent check sample, and the settings found, then generates with them.\n"
+    "                    Needs a single --form class.\n"
+    "  --min-face-fraction F  for --match: faces below F of the rock's surface are not counted, in both sets\n"
+    "                    (default 0.01)\n"
+    "  --min-edge-ratio R     for --match: edges shorter than R r_eq are contracted before counting vertices,\n"
+    "                    in both sets (default 0.05)\n"
+    "  --match-evaluations N  for --match: the search's budget of evaluations of 300 rocks each (default 400:\n"
+    "                    64 Halton points over the whole search box, then compass searches from the 3 best)\n",
     run,
     {"off"}};
 

@@ -1,8 +1,9 @@
 // The Voronoi rock generator: nuclei -> periodic Voronoi cells -> form scaling -> uniform random
-// rotation -> sizing to the sieve interval -> validated ConvexPolyhedron.
+// rotation -> (optional) corner chipping -> sizing to the sieve interval -> validated ConvexPolyhedron.
 //
 // Per rock: the cell is centred on its centroid, scaled for form (form.h), rotated by a uniformly
-// distributed rotation (random_rotation: Haar measure), then scaled uniformly so that its sieve size
+// distributed rotation (random_rotation: Haar measure), chipped at its corners if asked (chipping.h),
+// then scaled uniformly so that its sieve size
 // (shape_stats/sieve_size.h, the Hummel PSD's definition) equals a target drawn uniformly in
 // [sieve_lower_m, sieve_upper_m): the rock passes the upper sieve and is retained on the lower.
 // Rejected and counted: cells with fewer than min_vertices vertices, slivers (minimal-width box
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "ballast/shape/convex_polyhedron.h"
+#include "ballast/shape/generate/chipping.h"
 #include "ballast/shape/generate/form.h"
 #include "ballast/shape/io/shape_set.h"
 
@@ -27,6 +29,7 @@ struct GeneratorSettings {
   double sieve_lower_m = 0.022, sieve_upper_m = 0.032;  // grading d/D
   FormSpec form;
   double hard_core_ratio = 0.6;  // minimum nucleus distance / mean spacing; 0 gives Poisson–Voronoi
+  ChipSettings chips;            // corner chipping; off (mean count 0) by default
   double density_kg_m3 = 2700.0;
   int batch_nuclei = 4096;            // nuclei per periodic tessellation
   int min_vertices = 8;               // Eliáš/Yade reject cells with fewer
@@ -41,6 +44,7 @@ nlohmann::json to_json(const GeneratorSettings& s);
 struct GeneratedRock {
   ConvexPolyhedron shape;  // centroid at the origin, metres
   FormDraw form;           // class and imposed aspect ratios
+  int chips = 0;           // chips cut (chipping.h)
   double sieve_size_m = 0.0;
   double mass_kg = 0.0;
 };
@@ -49,6 +53,7 @@ struct GeneratorReport {
   long batches = 0, cells_drawn = 0, accepted = 0;
   long rejected_too_few_vertices = 0, rejected_sliver = 0, rejected_invalid_mesh = 0, rejected_grading = 0;
   long equant = 0, flat = 0, elongated = 0;
+  long chips = 0, chip_faces = 0;  // over accepted rocks: chips cut, and faces of theirs the rocks keep
   double total_mass_kg = 0.0;
   nlohmann::json to_json() const;
 };

@@ -12,6 +12,8 @@ extern const Command kGenerate;
 extern const Command kStats;
 extern const Command kCompare;
 extern const Command kSimulate;
+extern const Command kCrushTest;
+extern const Command kHummel;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

@@ -11,7 +11,7 @@ namespace {
 
 using ballast::cli::Command;
 
-const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate};
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel};
 
 void print_overview(std::ostream& os) {
   os << "ballast " << BALLAST_VERSION

@@ -58,7 +58,7 @@ class VolumetricLaw final : public Stage {
     const bool areas = sim.estimate_areas;
     const int nc = static_cast<int>(w.contacts.size());
     friction_.assign(nc, 0.0);
-#pragma omp parallel for schedule(dynamic, 16)
+#pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
     for (int k = 0; k < nc; ++k) friction_[k] = update(w, w.contacts[k], dt, areas);
     double dissipated = 0.0;
     for (double f : friction_) dissipated += f;  // fixed order

@@ -24,7 +24,7 @@ class ForceSum final : public Stage {
     const Vec3 g = sim.settings().gravity_m_s2;
     const int n = static_cast<int>(w.bodies.size());
     const bool listed = static_cast<int>(w.contact_start.size()) == n + 1;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 512)
     for (int i = 0; i < n; ++i) {
       Body& b = w.bodies[i];
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();

@@ -68,7 +68,15 @@ Stage* Simulation::find_stage(const std::string& name) {
 }
 
 void Simulation::step() {
-  estimate_areas = world_.step % settings_.dt_check_every == 0;
+  // Bodies added to a run with an automatic step (e.g. fill rounds) may need a smaller one.
+  if (world_.topology_version != dt_checked_version_) {
+    dt_checked_version_ = world_.topology_version;
+    const double crit = a_priori_dt();
+    if (settings_.dt_s <= 0.0 && std::isfinite(crit) && world_.dt_s > settings_.dt_safety * crit)
+      world_.dt_s = settings_.dt_safety * crit;
+  }
+  estimate_areas = world_.step % settings_.dt_check_every == 0 || check_next_;
+  check_next_ = false;
   for (const auto& s : stages_)
     if (world_.step % s->every == 0) s->run(*this);
   world_.time_s += world_.dt_s;
@@ -104,6 +112,7 @@ void Simulation::update_energy() {
     e.kinetic_J += 0.5 * b.mass_kg * b.v.squaredNorm() + 0.5 * b.L.dot(b.w);
     e.potential_J -= b.mass_kg * g.dot(b.x);
   }
+  e.potential_max_J = std::max(e.potential_max_J, e.potential_J);
   for (const Contact& c : world_.contacts) {
     if (!c.real) continue;
     e.normal_elastic_J += c.state.normal_energy_J;

@@ -44,7 +44,7 @@ class LeapFrog final : public Stage {
     check(sim);
     power_.assign(n, 0.0);
     driven_.assign(n, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > 512)
     for (int i = 0; i < n; ++i) {
       Body& b = w.bodies[i];
       if (b.kind == BodyKind::fixed) continue;
@@ -98,8 +98,11 @@ class LeapFrog final : public Stage {
       }
     }
     const auto& e = w.energy;
-    const double available = std::abs(e.initial_total_J - e.potential_J) + std::abs(e.initial_total_J) +
-                             std::abs(e.driven_work_J) + 1e-9 * std::max(1.0, w.dynamic_mass_kg());
+    // What could have become kinetic energy: the initial energy, the potential released since the
+    // highest state seen (bodies added later raise it), work put in, energy stored or set free.
+    const double available = std::abs(e.initial_total_J) + std::max(0.0, e.potential_max_J - e.potential_J) +
+                             std::abs(e.driven_work_J) + e.normal_elastic_J + e.shear_elastic_J + e.removed_J +
+                             1e-9 * std::max(1.0, w.dynamic_mass_kg());
     if (e.kinetic_J > sim.settings().blowup_factor * available) {
       std::ostringstream m;
       m.precision(3);

@@ -85,7 +85,7 @@ void write_checkpoint(const World& w, const std::string& path) {
     o.pod(w.next_id);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
-                     e.driven_work_J, e.removed_J, e.initial_total_J})
+                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J})
       o.pod(x);
     // Materials, then explicit pair laws.
     o.pod<std::uint64_t>(w.materials.size());
@@ -176,7 +176,7 @@ World read_checkpoint(const std::string& path) {
   w.next_id = in.pod<std::int64_t>();
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,
-                    &e.driven_work_J, &e.removed_J, &e.initial_total_J})
+                    &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J})
     *x = in.pod<double>();
   const auto nm = in.count(1 << 16);
   for (std::uint64_t i = 0; i < nm; ++i) {

@@ -77,6 +77,9 @@ class Simulation {
   std::vector<std::string>& notices() { return notices_; }
   // Every pipeline stage asks for a rebuild of the contact list through this.
   void request_contact_rebuild() { ++world_.topology_version; }
+  // The next step estimates contact areas and checks the critical time step (e.g. after a break:
+  // small fragments in deep contacts are much stiffer for their mass than their parent).
+  void request_time_step_check() { check_next_ = true; }
   void update_energy();  // recomputes the stored energies of the ledger from the current state
 
   // Shared between the stages of a step:
@@ -85,6 +88,8 @@ class Simulation {
 
  private:
   std::vector<std::string> notices_;
+  bool check_next_ = false;
+  std::uint64_t dt_checked_version_ = ~0ull;
   World world_;
   EngineSettings settings_;
   std::vector<std::unique_ptr<Stage>> stages_;

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "ballast/sim/body.h"
@@ -24,6 +25,7 @@ struct EnergyLedger {
   double driven_work_J = 0.0;     // done on the bodies by driven bodies, cumulative
   double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
   double initial_total_J = 0.0;   // total at step 0
+  double potential_max_J = -std::numeric_limits<double>::infinity();  // highest potential seen (bodies added later raise it)
   double total() const {
     return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J;
   }

@@ -154,4 +154,35 @@ BENCHMARK(BM_RejectNearPairWithHint);
 
 }  // namespace
 
+// For instruction and misprediction counts (they do not drift like timings):
+//   valgrind --tool=callgrind --branch-sim=yes --collect-atstart=no --toggle-collect=run_pairs
+//            build/bin/bench_intersection --benchmark_filter=Callgrind
+// (--toggle-collect=run_near for the near pairs, cold), then callgrind_annotate; divide by 512.
+// One call per pair, in turn, after a warm-up pass (the scratch buffers are grown).
+namespace {
+void intersect_all(const Pair* pairs, size_t n, Overlap* out) {
+  for (size_t k = 0; k < n; ++k) intersect(PolyhedronView::of(pairs[k].a), PolyhedronView::of(pairs[k].b), out[k]);
+}
+}  // namespace
+extern "C" __attribute__((noinline)) void run_pairs(const void* pairs, size_t n, void* out) {
+  intersect_all(static_cast<const Pair*>(pairs), n, static_cast<Overlap*>(out));
+}
+extern "C" __attribute__((noinline)) void run_near(const void* pairs, size_t n, void* out) {
+  intersect_all(static_cast<const Pair*>(pairs), n, static_cast<Overlap*>(out));
+}
+
+namespace {
+void BM_CallgrindPasses(benchmark::State& state) {
+  static const auto overlap_pairs = make_pairs(true);
+  static const auto near_pairs = make_pairs(false);
+  std::vector<Overlap> out(overlap_pairs.size());
+  intersect_all(overlap_pairs.data(), overlap_pairs.size(), out.data());  // warm-up, not counted
+  for (auto _ : state) {
+    run_pairs(overlap_pairs.data(), overlap_pairs.size(), out.data());
+    run_near(near_pairs.data(), near_pairs.size(), out.data());
+  }
+}
+BENCHMARK(BM_CallgrindPasses)->Iterations(1)->Unit(benchmark::kMillisecond);
+}  // namespace
+
 BENCHMARK_MAIN();

@@ -80,21 +80,40 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
   };
   if (!clipper.set_clipped_polyhedron(S.vertices, S.face_start, S.face_indices, S.face_neighbours, S.vertex_face_start,
                                       S.vertex_faces, s_offset, S.bounds, O.planes[first].n, O.planes[first].d,
-                                      first + o_offset, eps))
+                                      first + o_offset, eps)) {
+    // S wholly on or outside the first plane: it separates (the clipper has just checked every vertex).
+    if (clipper.all_outside_first()) {
+      out.separating_plane = first + o_offset;
+      return false;
+    }
     return emptied_by(first);
-  // The rest, deepest into the piece's bounding box first: deep cuts leave less for the others.
-  thread_local std::vector<std::pair<double, int>> order;
-  order.clear();
-  order.resize(O.planes.size());
-  size_t n_order = 0;
-  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {  // branch-free: which planes cut is unpredictable
-    const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
-    order[n_order] = {-reach, j};
-    n_order += (j != first) & (reach > eps);
   }
-  order.resize(n_order);
-  std::sort(order.begin(), order.end());
-  for (const auto& [key, j] : order) {
+  // The rest, deepest into the piece's bounding box first, the depth taken again after every cut
+  // (the box shrinks): deep cuts leave less for the others. A plane that misses the box can never
+  // cut again and leaves the list. Branch-free selection: which planes reach is unpredictable.
+  thread_local std::vector<int> cand;
+  cand.resize(O.planes.size());
+  int n_cand = 0;
+  for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
+    cand[n_cand] = j;
+    n_cand += (j != first) & (clipper.box_reach(O.planes[j].n, O.planes[j].d) > eps);
+  }
+  while (n_cand > 0) {
+    double best = eps;
+    int best_at = 0, m = 0;
+    for (int i = 0; i < n_cand; ++i) {
+      const int j = cand[i];
+      const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
+      const bool deeper = reach > best;
+      best = deeper ? reach : best;
+      best_at = deeper ? m : best_at;
+      cand[m] = j;
+      m += reach > eps;
+    }
+    if (m == 0) break;
+    const int j = cand[best_at];
+    cand[best_at] = cand[--m];
+    n_cand = m;
     const Plane& p = O.planes[j];
     if (!clipper.clip(p.n, p.d, j + o_offset, eps)) return emptied_by(j);
   }

@@ -4,10 +4,13 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace ballast::detail {
 
-void PolytopeClipper::Polytope::reserve(int v, int f, int l) {
+void PolytopeClipper::Polytope::grow(int v, int f, int l) {
   auto grow = [](auto& vec, size_t n) {
     if (vec.size() < n) vec.resize(std::max(n, 2 * vec.size()));
   };
@@ -71,6 +74,23 @@ void PolytopeClipper::set_polyhedron(std::span<const Vec3> vertices, std::span<c
 
 void PolytopeClipper::update_bounds() {
   const Polytope& P = *cur_;
+#ifdef __SSE2__
+  // x and y side by side in one register (SSE2 is part of x86-64): half the min/max instructions.
+  // _mm_min_pd(p, m) is p < m ? p : m, exactly std::min(m, p).
+  __m128d xy0 = _mm_loadu_pd(P.pos[0].data()), xy1 = xy0;
+  double z0 = P.pos[0].z(), z1 = z0;
+  for (int i = 1; i < P.nv; ++i) {
+    const __m128d xy = _mm_loadu_pd(P.pos[i].data());
+    xy0 = _mm_min_pd(xy, xy0);
+    xy1 = _mm_max_pd(xy, xy1);
+    z0 = std::min(z0, P.pos[i].z());
+    z1 = std::max(z1, P.pos[i].z());
+  }
+  _mm_storeu_pd(lo_.data(), xy0);
+  _mm_storeu_pd(hi_.data(), xy1);
+  lo_.z() = z0;
+  hi_.z() = z1;
+#else
   double x0 = P.pos[0].x(), x1 = x0, y0 = P.pos[0].y(), y1 = y0, z0 = P.pos[0].z(), z1 = z0;
   for (int i = 1; i < P.nv; ++i) {
     const Vec3& p = P.pos[i];
@@ -80,6 +100,7 @@ void PolytopeClipper::update_bounds() {
   }
   lo_ = Vec3(x0, y0, z0);
   hi_ = Vec3(x1, y1, z1);
+#endif
 }
 
 bool PolytopeClipper::has_label_in(int lo, int hi) const {
@@ -169,7 +190,8 @@ void PolytopeClipper::cut_face(const int* lv, Neighbour nbr, int begin, int end,
 }
 
 // An edge lying on the plane whose neighbouring face was dropped now borders the cap.
-void PolytopeClipper::relabel_on_edges(Polytope& dst, int nfo, int label, const std::function<bool(int)>& dropped) {
+template <class Dropped>
+void PolytopeClipper::relabel_on_edges(Polytope& dst, int nfo, int label, Dropped dropped) {
   for (int k : on_edges_)
     if (dropped(dst.loop_neighbour[k])) {
       dst.loop_neighbour[k] = label;
@@ -208,7 +230,13 @@ bool PolytopeClipper::set_clipped_polyhedron(std::span<const Vec3> vertices, std
   const int nl = static_cast<int>(face_indices.size());
   int n_in, n_out;
   classify(vertices.data(), nv, n, d, eps, n_in, n_out);
-  if (n_out == 0 || n_in == 0) {  // nothing cut (or nothing kept): the general path says which
+  all_outside_first_ = false;
+  if (n_in == 0 && n_out > 0 && box_reach_of(bounds.lo, bounds.hi, n, d) > eps) {  // what clip() would conclude, without the copy
+    all_outside_first_ = true;
+    make_empty();
+    return false;
+  }
+  if (n_out == 0 || n_in == 0) {  // nothing cut (or a flat body on the plane): the general path says which
     set_polyhedron(vertices, face_start, face_indices, face_neighbours, label_offset, bounds);
     return n_in == 0 ? clip(n, d, label, eps) : true;
   }

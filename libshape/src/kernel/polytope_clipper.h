@@ -31,6 +31,9 @@ class PolytopeClipper {
                       std::span<const int> face_neighbours, int label_offset, const Aabb& bounds);
   // set_polyhedron followed by clip, in time proportional to what is kept: only the faces around
   // vertices strictly inside the plane are visited (vertex_faces: the faces around each vertex).
+  // When set_clipped_polyhedron returns false: true if that was because no vertex lies strictly
+  // inside the plane (the plane separates), decided on every vertex with the same eps.
+  bool all_outside_first() const { return all_outside_first_; }
   bool set_clipped_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start,
                               std::span<const int> face_indices, std::span<const int> face_neighbours,
                               std::span<const int> vertex_face_start, std::span<const int> vertex_faces,
@@ -42,11 +45,12 @@ class PolytopeClipper {
 
   bool empty() const { return cur_->nf == 0; }
   // How far the plane reaches into the box around the vertices (> 0: it may cut).
-  double box_reach(const Vec3& n, double d) const {
+  double box_reach(const Vec3& n, double d) const { return box_reach_of(lo_, hi_, n, d); }
+  static double box_reach_of(const Vec3& lo, const Vec3& hi, const Vec3& n, double d) {
     // max of the two corner products is the support along each axis (hi >= lo), and compiles to
     // maxsd: the sign of n is unpredictable.
-    return std::max(n.x() * hi_.x(), n.x() * lo_.x()) + std::max(n.y() * hi_.y(), n.y() * lo_.y()) +
-           std::max(n.z() * hi_.z(), n.z() * lo_.z()) - d;
+    return std::max(n.x() * hi.x(), n.x() * lo.x()) + std::max(n.y() * hi.y(), n.y() * lo.y()) +
+           std::max(n.z() * hi.z(), n.z() * lo.z()) - d;
   }
   int num_faces() const { return cur_->nf; }
   int face_label(int f) const { return cur_->face_label[f]; }
@@ -71,7 +75,13 @@ class PolytopeClipper {
     int nv = 0, nf = 0, nl = 0;
     void clear() { nv = nf = nl = 0; }
     // Room for v vertices, f faces and l loop entries; grows with slack, never shrinks.
-    void reserve(int v, int f, int l);
+    void reserve(int v, int f, int l) {
+      if (static_cast<size_t>(v) > pos.size() || static_cast<size_t>(f) >= face_start.size() ||
+          static_cast<size_t>(f) > face_label.size() || static_cast<size_t>(l) > loop_vertex.size() ||
+          static_cast<size_t>(l) > loop_neighbour.size())
+        grow(v, f, l);
+    }
+    void grow(int v, int f, int l);
   };
 
   void update_bounds();
@@ -80,7 +90,8 @@ class PolytopeClipper {
   template <class Neighbour>
   void cut_face(const int* lv, Neighbour nbr, int begin, int end, int face_label, const Vec3* src, Polytope& dst,
                 int& w, int label);
-  void relabel_on_edges(Polytope& dst, int nfo, int label, const std::function<bool(int)>& dropped);
+  template <class Dropped>
+  void relabel_on_edges(Polytope& dst, int nfo, int label, Dropped dropped);
   int cut_vertex(int a, int b, const Vec3* src, Vec3* dst);
   void collect_cap_edges(int label);
   bool close_cap(int label);
@@ -97,6 +108,7 @@ class PolytopeClipper {
   std::vector<signed char> side_;
   std::vector<int> remap_;
   int n_new_ = 0;
+  bool all_outside_first_ = false;
   struct CapEdge { int from, to, neighbour; };
   std::vector<CapEdge> cap_;
   std::vector<int> cap_next_;

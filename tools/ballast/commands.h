@@ -14,6 +14,7 @@ extern const Command kCompare;
 extern const Command kSimulate;
 extern const Command kCrushTest;
 extern const Command kHummel;
+extern const Command kReportIndex;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

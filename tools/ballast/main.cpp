@@ -11,7 +11,7 @@ namespace {
 
 using ballast::cli::Command;
 
-const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel};
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kReportIndex};
 
 void print_overview(std::ostream& os) {
   os << "ballast " << BALLAST_VERSION
@@ -19,7 +19,7 @@ void print_overview(std::ostream& os) {
         "usage: ballast <command> [options]    ballast <command> --help    ballast --version\n\ncommands:\n";
   for (const Command* c : kCommands) {
     os << "  " << c->name;
-    for (size_t i = std::strlen(c->name); i < 12; ++i) os << ' ';
+    for (size_t i = std::strlen(c->name); i < 14; ++i) os << ' ';
     os << c->summary << "\n";
   }
   os << "\nUnits are SI (metres, kilograms, seconds, newtons) unless an option says otherwise.\n";

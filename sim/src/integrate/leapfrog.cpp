@@ -99,10 +99,12 @@ class LeapFrog final : public Stage {
     }
     const auto& e = w.energy;
     // What could have become kinetic energy: the initial energy, the potential released since the
-    // highest state seen (bodies added later raise it), work put in, energy stored or set free.
+    // highest state seen (bodies added later raise it), work put in, energy stored or set free. The
+    // elastic terms count by magnitude: overlaps present at the start store energy the ledger never
+    // saw being put in, and releasing it drives the stored terms negative.
     const double available = std::abs(e.initial_total_J) + std::max(0.0, e.potential_max_J - e.potential_J) +
-                             std::abs(e.driven_work_J) + e.normal_elastic_J + e.shear_elastic_J + e.removed_J +
-                             1e-9 * std::max(1.0, w.dynamic_mass_kg());
+                             std::abs(e.driven_work_J) + std::abs(e.normal_elastic_J) + std::abs(e.shear_elastic_J) +
+                             std::abs(e.removed_J) + 1e-9 * std::max(1.0, w.dynamic_mass_kg());
     if (e.kinetic_J > sim.settings().blowup_factor * available) {
       std::ostringstream m;
       m.precision(3);

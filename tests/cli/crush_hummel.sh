@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# End-to-end: `ballast crush-test` and the default `ballast hummel` run, with the character of their
+# curves asserted, mass conservation through every break, and bad input refused in one line.
+set -euo pipefail
+ballast=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$ballast" crush-test --help | grep -q 'usage: ballast crush-test' || fail "crush-test --help"
+"$ballast" hummel --help | grep -q 'usage: ballast hummel' || fail "hummel --help"
+
+plot=""
+command -v gnuplot >/dev/null || plot="--no-plot"
+"$ballast" crush-test --seed 4 --out "$tmp/crush" $plot >/dev/null
+for f in force_displacement.csv events.csv summary.json vtk/bodies.pvd; do [ -s "$tmp/crush/$f" ] || fail "crush-test: missing $f"; done
+[ -n "$plot" ] || [ -s "$tmp/crush/force_displacement.svg" ] || fail "crush-test: no plot"
+python3 - "$tmp/crush" <<'EOT' || fail "crush-test results"
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["breaks"] >= 2, s["breaks"]
+assert abs(s["volume_relative_change"]) < 1e-12
+ev = list(csv.DictReader(open(d + "/events.csv")))
+assert len(ev) == s["breaks"] and all(len(e["fragments"].split()) == 4 for e in ev)
+assert all(float(e["von_mises_Pa"]) > float(e["strength_Pa"]) for e in ev)
+EOT
+
+# The default Hummel test (generated 22/32 mm rocks, 30 kN peak).
+"$ballast" hummel --out "$tmp/h" --no-vtk > "$tmp/h.log"
+grep -q 'peak 30.0 kN: reached' "$tmp/h.log" || fail "hummel summary line: $(cat "$tmp/h.log")"
+for f in pack.shapes.json pack.txt report.html summary.json peak_30kN/force_displacement.csv peak_30kN/psd.csv peak_30kN/events.csv peak_30kN/summary.json; do
+  [ -s "$tmp/h/$f" ] || fail "hummel: missing $f"
+done
+python3 - "$tmp/h" <<'EOT' || fail "hummel curve character"
+import json, sys, csv
+d = sys.argv[1]
+s = json.load(open(d + "/peak_30kN/summary.json"))
+r = s["result"]
+assert r["breaks"] >= 1, "no break at the default peak"
+assert abs(r["mass_after_kg"] - r["mass_before_kg"]) <= 1e-9 * r["mass_before_kg"], "mass not conserved"
+assert r["peak_force_N"] >= 30e3 and r["permanent_displacement_m"] > 0
+rows = list(csv.DictReader(open(d + "/peak_30kN/force_displacement.csv")))
+assert set(rows[0]) >= {"displacement_m", "force_N", "phase", "broken"}
+load = [(float(x["displacement_m"]), float(x["force_N"])) for x in rows if x["phase"] == "load"]
+# Stiffening: the secant slope over the last third of the loading branch exceeds that over the middle third.
+n = len(load)
+def slope(a, b): return (load[b][1] - load[a][1]) / (load[b][0] - load[a][0])
+assert slope(2 * n // 3, n - 1) > slope(n // 3, 2 * n // 3) > 0, "no stiffening"
+assert float(rows[-1]["force_N"]) < 0.01 * 30e3 and rows[-1]["phase"] == "unload", "does not end unloaded"
+psd = list(csv.DictReader(open(d + "/peak_30kN/psd.csv")))
+assert float(psd[-1]["passing_before_percent"]) == 100.0 and float(psd[-1]["passing_after_percent"]) == 100.0
+# Crushing makes fines: after loading at least as much passes every sieve as before.
+assert all(float(p["passing_after_percent"]) >= float(p["passing_before_percent"]) - 1e-9 for p in psd)
+EOT
+grep -q '<svg' "$tmp/h/report.html" || fail "report has no plots"
+
+# Bad input: one line, exit 2.
+expect_bad() {  # $1 expected text, then the command's arguments
+  local want=$1; shift
+  set +e
+  msg=$("$ballast" "$@" 2>&1 >/dev/null)
+  code=$?
+  set -e
+  [ $code -eq 2 ] || fail "exit code $code for $*: $msg"
+  [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
+  echo "$msg" | grep -qF -- "$want" || fail "expected '$want' in: $msg"
+}
+printf '[hummel]\nplate_speed_m_s = 0.1\nplate_sped = 2\n' > "$tmp/bad.toml"
+expect_bad "bad.toml:3: hummel.plate_sped: unknown key" hummel --config "$tmp/bad.toml" --out "$tmp/b1"
+"$ballast" generate --count 3 --grading 150/200 --out "$tmp/big" >/dev/null
+expect_bad "do not fit the tube" hummel --shapes "$tmp/big/rocks.shapes.json" --out "$tmp/b2"
+[ ! -e "$tmp/b2/summary.json" ] || fail "output written for rocks that do not fit"
+expect_bad "--peak-force" hummel --peak-force 30kN,abc --out "$tmp/b3"
+expect_bad "--criterion" crush-test --criterion nope --out "$tmp/b4"
+echo "crush_hummel: all checks passed"

@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# End-to-end: a tiny main job (two bundled scans: convert, stats, generate --match on a small budget,
+# compare), then `ballast report-index`: the index links every stage's outputs, shows their figures as
+# the stages' JSON files hold them, shows missing stages as "not run", flags stale ones, and refuses bad
+# input with one line. The page is rendered in headless Chromium when it is installed.
+# Usage: bash report_index.sh <path-to-ballast> <source-dir>
+set -euo pipefail
+ballast=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$ballast" --help | grep -q '^  report-index' || fail "--help lists report-index"
+"$ballast" report-index --help | grep -q 'usage: ballast report-index DIR' || fail "report-index --help"
+
+out=$tmp/out
+mkdir -p "$out/logs"
+"$ballast" convert "$src/scans/synth_000_equant_f21.stl" "$src/scans/synth_001_flat_f28.ply" --html \
+  --out "$out/convert" >"$out/logs/convert.log" 2>&1 || fail "convert: $(tail -1 "$out/logs/convert.log")"
+"$ballast" stats "$out/convert/shapes.shapes.json" --out "$out/stats" >/dev/null 2>&1 || fail "stats"
+"$ballast" generate --count 30 --grading 22/32 --form equant --seed 1 --match "$out/convert/shapes.shapes.json" \
+  --match-evaluations 6 --out "$out/generated" >"$out/logs/generate.log" 2>&1 || fail "generate --match"
+"$ballast" compare "$out/convert/shapes.shapes.json" "$out/generated/rocks.shapes.json" --out "$out/compare" \
+  >/dev/null 2>&1 || fail "compare"
+rm -rf "$out/hummel"  # the Hummel stage is not part of this test's pipeline: it must show as "not run"
+printf 'convert 1.5\nstats 0.25\ngenerate 12.0\ncompare 2.0\n' >"$tmp/times.txt"
+
+msg=$("$ballast" report-index "$out" --times "$tmp/times.txt")
+echo "$msg" | grep -q "wrote $out/index.html: 4 of 5 stages (convert, stats, generate, compare); not run: hummel" \
+  || fail "summary line: $msg"
+html=$out/index.html
+[ -s "$html" ] || fail "no index.html"
+ls "$out" | grep -q '\.tmp-' && fail "temporary file left behind"
+
+# Links to every stage's outputs (relative, so the folder can be moved), and to the console logs.
+for href in convert/index.html convert/convert.json convert/shapes.shapes.json stats/summary.json stats/shapes.csv \
+            generated/rocks.shapes.json compare/report.html compare/compare.json logs/convert.log logs/generate.log; do
+  grep -q "href=\"$href\"" "$html" || fail "index does not link $href"
+  [ -e "$out/$href" ] || fail "linked $href does not exist"
+done
+grep -q 'href="hummel/report.html"' "$html" && fail "links a Hummel report that does not exist"
+# Offline: nothing fetched from elsewhere.
+grep -Eq '(src|href)="(https?:)?//' "$html" && fail "index refers to an external resource"
+
+# The figures, as the stages' files hold them.
+python3 - "$out" <<'EOT' || fail "figures in the index"
+import json, re, sys, html as h
+d = sys.argv[1]
+page = open(d + "/index.html", encoding="utf-8").read()
+text = re.sub(r"</?(b|code|a|span)\b[^>]*>", "", page)  # inline markup: no gap
+text = re.sub(r"<[^>]+>", " ", text)
+text = re.sub(r"\s+", " ", h.unescape(text))
+def need(s, what):
+    assert s in text, f"{what}: '{s}' not in the index"
+c = json.load(open(d + "/convert/convert.json"))
+need(f"{c['converted']} of {c['converted'] + c['failed']} scans converted", "convert count")
+recs = [r for r in c["records"] if "error" not in r]
+hs = sorted(100 * r["hausdorff_rel"] for r in recs)
+need("Hausdorff distance, %% r_eq (median / max) %.2f / %.2f" % ((hs[0] + hs[1]) / 2, hs[-1]), "Hausdorff median / max")
+for r in recs:
+    need(r["name"], "per-scan row")
+s = json.load(open(d + "/stats/summary.json"))
+need("%d rocks; mean faces %.3g (filtered)" % (s["rocks"], s["statistics"]["faces_filtered"]["mean"]), "stats headline")
+need("sphericity %.3f" % s["statistics"]["sphericity"]["mean"], "stats sphericity")
+g = json.load(open(d + "/generated/rocks.shapes.json"))["provenance"]
+m = g["match"]
+need("%d rocks" % g["result"]["accepted"], "generated count")
+need("match distance %.2f → %.2f, check %.2f → %.2f" % (m["total_before"], m["total_after"],
+     m["check"]["total_before"], m["check"]["total_after"]), "match distances")
+need("%d evaluations of %d rocks" % (m["evaluations"], m["rocks_per_evaluation"]), "match budget")
+need("hard-core %.3f" % m["settings_after"]["hard_core_ratio"], "settings found")
+for k, v in m["distance_after"].items():
+    need("%s %.3f %.3f" % (k, m["distance_before"][k], v), "per-statistic distance " + k)
+cmp = json.load(open(d + "/compare/compare.json"))
+n_diff = sum(x["differs"] for x in cmp["statistics"])
+free = [x for x in cmp["statistics"] if x["unit"] in ("1", "deg")]
+need("%d of %d statistics differ (scale-free: %d of %d)" % (n_diff, len(cmp["statistics"]),
+     sum(x["differs"] for x in free), len(free)), "compare verdict counts")
+for name in cmp["seed_table"]:
+    st = next(x for x in cmp["statistics"] if x["name"] == name)
+    need(st["verdict"], "seed table verdict " + name)
+need("not run: hummel/summary.json is absent", "hummel not run")
+need("generate 12.0", "times table")
+need("total 15.8", "times total")
+EOT
+
+# A missing stage is "not run", the others are still shown; a stale one is flagged.
+rm -rf "$out/compare"
+touch -d '2000-01-01' "$out/stats/summary.json"
+msg=$("$ballast" report-index "$out") || fail "report-index with compare removed"
+echo "$msg" | grep -q '3 of 5 stages (convert, stats, generate); not run: compare, hummel' || fail "summary line: $msg"
+grep -q 'not run</b>: compare/compare.json is absent' "$out/index.html" || fail "compare not shown as not run"
+grep -q 'href="generated/rocks.shapes.json"' "$out/index.html" || fail "generate no longer linked"
+grep -q 'older than the output of convert' "$out/index.html" || fail "stale stats not flagged"
+
+# A Hummel summary is read for its figures (peak force, breaks) and its report linked.
+mkdir -p "$out/hummel"
+cat >"$out/hummel/summary.json" <<'EOT'
+{"tool": "ballast hummel", "filling": {"rocks_in_sample": 180, "rounds": 3},
+ "series": [{"peak_force_target_N": 30000, "peak_force_N": 30512.0, "breaks": 7, "max_displacement_m": 0.00412},
+            {"peak_force_target_N": 60000, "peak_force_N": 60040.0, "breaks": 19, "max_displacement_m": 0.00633}]}
+EOT
+echo '<!DOCTYPE html><title>x</title>' >"$out/hummel/report.html"
+"$ballast" report-index "$out" >/dev/null || fail "report-index with a Hummel summary"
+grep -q 'to 30 kN: peak force 30.5 kN, 7 breaks; to 60 kN: peak force 60.0 kN, 19 breaks' "$out/index.html" \
+  || fail "Hummel figures"
+grep -q '<td>filling.rocks_in_sample</td><td>180</td>' "$out/index.html" || fail "Hummel filling figures"
+grep -q 'href="hummel/report.html"' "$out/index.html" || fail "Hummel report not linked"
+
+expect_error() {  # expected-code pattern command...
+  local code=$1 pattern=$2; shift 2
+  set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
+  [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
+  [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
+  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+}
+expect_error 2 "expected one DIR" "$ballast" report-index
+expect_error 2 "expected one DIR" "$ballast" report-index "$out" "$out"
+expect_error 2 "not a directory" "$ballast" report-index "$tmp/missing"
+mkdir "$tmp/empty"
+expect_error 2 "holds none of convert/convert.json" "$ballast" report-index "$tmp/empty"
+[ ! -e "$tmp/empty/index.html" ] || fail "index written for an empty folder"
+cp "$out/index.html" "$tmp/index.before"
+echo '{"format": "ballast-stats-summary", "rocks": ' >"$out/stats/summary.json"
+expect_error 2 "stats/summary.json: not valid JSON" "$ballast" report-index "$out"
+echo '{"format": "ballast-stats-summary", "rocks": "two", "statistics": {}}' >"$out/stats/summary.json"
+expect_error 2 "stats/summary.json: 'rocks' is not a number" "$ballast" report-index "$out"
+echo '{"format": "ballast-compare"}' >"$out/stats/summary.json"
+expect_error 2 "stats/summary.json: not a ballast stats summary" "$ballast" report-index "$out"
+cmp -s "$out/index.html" "$tmp/index.before" || fail "a refused run changed index.html"
+"$ballast" stats "$out/convert/shapes.shapes.json" --out "$out/stats" >/dev/null 2>&1
+echo 'convert fast' >"$tmp/bad-times.txt"
+expect_error 2 "--times: .*line 1" "$ballast" report-index "$out" --times "$tmp/bad-times.txt"
+expect_error 2 "--times: cannot open" "$ballast" report-index "$out" --times "$tmp/none.txt"
+expect_error 2 "unknown option" "$ballast" report-index "$out" --bogus 1
+
+# The page in headless Chromium: loads, no script errors.
+chromium_bin=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$chromium_bin" ]; then
+  echo "SKIP (chromium not installed: Debian package chromium): index rendering check"
+else
+  flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+         --disable-component-update --disable-sync --user-data-dir="$tmp/chr")
+  timeout 120 "$chromium_bin" "${flags[@]}" --dump-dom "file://$out/index.html" >"$tmp/dom.html" 2>"$tmp/chromium.log" \
+    || fail "chromium --dump-dom failed: $(tail -3 "$tmp/chromium.log")"
+  grep -q 'data-loaded="yes"' "$tmp/dom.html" || fail "index did not finish loading in chromium"
+  grep -q 'data-js-errors="0"' "$tmp/dom.html" || fail "script errors in the index"
+fi
+echo "report-index: all checks passed"

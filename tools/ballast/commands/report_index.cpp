@@ -1,0 +1,658 @@
+// `ballast report-index DIR`: one page, DIR/index.html, that links the outputs of the main job's stages
+// (scripts/main-job.sh: convert, stats, generate --match, compare, hummel) and shows their key figures,
+// read from the stages' own JSON files. A stage whose output is absent is shown as "not run"; a file
+// that is present but unreadable or not what its stage writes is an error (one line, exit 2).
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../commands.h"
+#include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/report/html.h"
+
+namespace ballast::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using report::html_escape;
+
+// ---- formatting --------------------------------------------------------------------------------
+
+std::string sig(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string t = buf;
+  if (t[0] == '-' && t.find_first_not_of("-0.") == std::string::npos) t.erase(0, 1);  // no "-0.00"
+  return t;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double max_of(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
+
+// ---- reading the stages' files -----------------------------------------------------------------
+
+// A stage's JSON file, relative to DIR; nullopt when absent.
+std::optional<json> load_json(const fs::path& dir, const std::string& rel) {
+  const fs::path p = dir / rel;
+  std::error_code ec;
+  if (!fs::exists(p, ec)) return std::nullopt;
+  if (!fs::is_regular_file(p, ec)) throw CliError(p.string() + ": not a regular file");
+  const std::string text = io::read_file(p.string());
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw CliError(p.string() + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+// The value at `key` of object `j`, or a CliError naming the file and what is missing.
+const json& need(const json& j, const std::string& key, const std::string& file) {
+  if (!j.is_object() || !j.contains(key)) throw CliError(file + ": missing '" + key + "'");
+  return j.at(key);
+}
+
+double need_number(const json& j, const std::string& key, const std::string& file) {
+  const json& v = need(j, key, file);
+  if (!v.is_number()) throw CliError(file + ": '" + key + "' is not a number");
+  return v.get<double>();
+}
+
+// The first of `keys` that `j` holds as a number (for files whose layout this command does not own).
+std::optional<double> any_number(const json& j, std::initializer_list<const char*> keys) {
+  if (!j.is_object()) return std::nullopt;
+  for (const char* k : keys)
+    if (j.contains(k) && j.at(k).is_number()) return j.at(k).get<double>();
+  return std::nullopt;
+}
+
+void check_format(const json& j, const std::string& key, const std::string& expected, const std::string& file,
+                  const std::string& what) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_string() || j.at(key).get<std::string>() != expected)
+    throw CliError(file + ": not " + what + " (expected \"" + key + "\": \"" + expected + "\")");
+}
+
+// Modification time of DIR/rel, seconds since the epoch (0 when absent).
+double mtime(const fs::path& dir, const std::string& rel) {
+  struct stat st{};
+  if (::stat((dir / rel).c_str(), &st) != 0) return 0.0;
+  return static_cast<double>(st.st_mtim.tv_sec) + 1e-9 * static_cast<double>(st.st_mtim.tv_nsec);
+}
+
+std::string utc_text(double t) {
+  const std::time_t s = static_cast<std::time_t>(t);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return buf;
+}
+
+// ---- one stage ---------------------------------------------------------------------------------
+
+struct Stage {
+  std::string key;      // convert, stats, generate, compare, hummel (also the name in --times and logs/)
+  std::string title;    // section heading
+  std::string primary;  // the JSON file whose presence means "ran", relative to DIR
+  std::vector<std::string> inputs_from;  // stages whose outputs this one reads (for the staleness check)
+  bool ran = false;
+  std::string headline;  // key figures, escaped HTML, one line
+  std::string body;      // section content, escaped HTML
+  std::vector<std::pair<std::string, std::string>> links;  // relative path, label
+};
+
+Stage make_stage(std::string key, std::string title, std::string primary, std::vector<std::string> inputs_from) {
+  Stage s;
+  s.key = std::move(key);
+  s.title = std::move(title);
+  s.primary = std::move(primary);
+  s.inputs_from = std::move(inputs_from);
+  return s;
+}
+
+std::string link_list(const fs::path& dir, const std::vector<std::pair<std::string, std::string>>& links) {
+  std::string s;
+  for (const auto& [rel, label] : links) {
+    std::error_code ec;
+    if (!s.empty()) s += " · ";
+    if (fs::exists(dir / rel, ec))
+      s += "<a href=\"" + html_escape(rel) + "\">" + html_escape(label) + "</a>";
+    else
+      s += html_escape(label) + " <span class=\"missing\">(absent)</span>";
+  }
+  return s;
+}
+
+std::string figures_table(const std::vector<std::pair<std::string, std::string>>& rows) {
+  std::vector<std::vector<std::string>> r;
+  for (const auto& [k, v] : rows) r.push_back({html_escape(k), v});
+  return report::html_table({"figure", "value"}, r, 1, 1);
+}
+
+// ---- convert -----------------------------------------------------------------------------------
+
+void read_convert(const fs::path& dir, Stage& st) {
+  const std::string rel = "convert/convert.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  check_format(*j, "tool", "ballast convert", file, "the output of ballast convert");
+  st.ran = true;
+  const double converted = need_number(*j, "converted", file);
+  const double failed = need_number(*j, "failed", file);
+  const json& records = need(*j, "records", file);
+  if (!records.is_array()) throw CliError(file + ": 'records' is not an array");
+
+  std::vector<double> faces, rms, haus, vol_err;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> failures;
+  size_t warned = 0;
+  for (const json& r : records) {
+    if (r.contains("error")) {
+      failures.push_back(r.value("input", std::string("?")) + ": " + r.at("error").dump());
+      continue;
+    }
+    const double f = need_number(r, "faces", file), v = need_number(r, "vertices", file);
+    const double rm = need_number(r, "rms_rel", file), h = need_number(r, "hausdorff_rel", file);
+    const double req = need_number(r, "r_eq_m", file);
+    faces.push_back(f);
+    rms.push_back(100 * rm);
+    haus.push_back(100 * h);
+    std::string dv = "–";
+    if (r.contains("volume_scan_m3") && r.at("volume_scan_m3").is_number() && r.contains("volume_poly_m3") &&
+        r.at("volume_poly_m3").is_number()) {
+      const double e = 100 * (r.at("volume_poly_m3").get<double>() / r.at("volume_scan_m3").get<double>() - 1);
+      vol_err.push_back(std::fabs(e));
+      dv = fixed(e, 2);
+    }
+    std::string notes;
+    if (r.contains("warnings") && r.at("warnings").is_array())
+      for (const json& w : r.at("warnings")) {
+        if (!notes.empty()) notes += "; ";
+        notes += w.is_string() ? w.get<std::string>() : w.dump();
+      }
+    if (!notes.empty()) ++warned;
+    const std::string name = r.value("name", r.value("input", std::string("?")));
+    rows.push_back({html_escape(name), sig(f, 4), sig(v, 4), fixed(1e3 * req, 2), fixed(100 * rm, 2), fixed(100 * h, 2),
+                    dv, html_escape(notes)});
+  }
+  const int total = static_cast<int>(converted + failed);
+  st.headline = sig(converted, 6) + " of " + std::to_string(total) + " scans converted";
+  if (!faces.empty()) {
+    st.headline += "; " + sig(*std::min_element(faces.begin(), faces.end()), 4) + "–" + sig(max_of(faces), 4) +
+                   " faces; distance to the scan: rms " + fixed(median(rms), 2) + " % r_eq (median), Hausdorff " +
+                   fixed(median(haus), 1) + " % r_eq (median; max " + fixed(max_of(haus), 1) + " %)";
+  }
+  std::vector<std::pair<std::string, std::string>> figs = {
+      {"scans converted", sig(converted, 6) + " of " + std::to_string(total)},
+      {"failed", sig(failed, 6)},
+  };
+  if (!faces.empty()) {
+    double sum = 0;
+    for (double f : faces) sum += f;
+    figs.push_back({"faces per polyhedron (min / mean / max)", sig(*std::min_element(faces.begin(), faces.end()), 4) +
+                                                                 " / " + sig(sum / faces.size(), 3) + " / " + sig(max_of(faces), 4)});
+    figs.push_back({"rms distance scan–polyhedron, % r_eq (median / max)", fixed(median(rms), 2) + " / " + fixed(max_of(rms), 2)});
+    figs.push_back({"Hausdorff distance, % r_eq (median / max)", fixed(median(haus), 2) + " / " + fixed(max_of(haus), 2)});
+    if (!vol_err.empty())
+      figs.push_back({"|volume error| vs closed scans, % (median / max; " + std::to_string(vol_err.size()) + " closed)",
+                      fixed(median(vol_err), 2) + " / " + fixed(max_of(vol_err), 2)});
+    figs.push_back({"scans with warnings (open mesh, inferred units, …)", std::to_string(warned)});
+  }
+  st.body = figures_table(figs);
+  if (!rows.empty()) {
+    const size_t cap = 60;
+    const size_t n = rows.size();
+    if (n > cap) rows.resize(cap);
+    st.body += "<h3>Per scan</h3>" +
+               report::html_table({"scan", "faces", "vertices", "r_eq mm", "rms % r_eq", "Hausdorff % r_eq",
+                                   "volume vs scan %", "warnings"},
+                                  rows, 1, 7);
+    if (n > cap) st.body += "<p class=\"meta\">first " + std::to_string(cap) + " of " + std::to_string(n) + " shown; all in convert.json</p>";
+  }
+  if (!failures.empty()) {
+    st.body += "<div class=\"warn\">Failed:<br>";
+    for (const auto& f : failures) st.body += html_escape(f) + "<br>";
+    st.body += "</div>";
+  }
+}
+
+// ---- stats -------------------------------------------------------------------------------------
+
+// Display factor and unit for a statistic's SI unit.
+std::pair<double, std::string> display_unit(const std::string& unit) {
+  if (unit == "m") return {1e3, "mm"};
+  if (unit == "m^2") return {1e6, "mm²"};
+  if (unit == "m^3") return {1e6, "cm³"};
+  if (unit == "deg") return {1.0, "°"};
+  return {1.0, ""};
+}
+
+void read_stats(const fs::path& dir, Stage& st) {
+  const std::string rel = "stats/summary.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  check_format(*j, "format", "ballast-stats-summary", file, "a ballast stats summary");
+  st.ran = true;
+  const double rocks = need_number(*j, "rocks", file);
+  const json& stats = need(*j, "statistics", file);
+  auto mean_of = [&](const std::string& k) -> double {
+    return stats.contains(k) ? need_number(stats.at(k), "mean", file) : NAN;
+  };
+  st.headline = sig(rocks, 6) + " rocks; mean faces " + sig(mean_of("faces_filtered")) + " (filtered), I/L " +
+                fixed(mean_of("elongation"), 3) + ", S/I " + fixed(mean_of("flatness"), 3) + ", sphericity " +
+                fixed(mean_of("sphericity"), 3);
+  std::vector<std::vector<std::string>> rows;
+  for (const char* k : {"faces_filtered", "vertices_filtered", "faces", "vertices", "elongation", "flatness", "L_over_S",
+                        "sphericity", "r_eq_m", "sieve_size_m", "face_area_fraction", "face_angle_deg", "dihedral_angle_deg"}) {
+    if (!stats.contains(k)) continue;
+    const json& s = stats.at(k);
+    const auto [f, u] = display_unit(s.value("unit", std::string("1")));
+    const std::string label = s.value("label", std::string(k)) + (u.empty() ? "" : " (" + u + ")");
+    const double ci = s.contains("ci_half_width") && s.at("ci_half_width").is_number() ? s.at("ci_half_width").get<double>() : NAN;
+    rows.push_back({html_escape(label), sig(need_number(s, "n", file), 6), sig(f * need_number(s, "mean", file), 4),
+                    sig(f * ci, 2), sig(f * need_number(s, "median", file), 4),
+                    sig(f * need_number(s, "min", file), 4) + " – " + sig(f * need_number(s, "max", file), 4)});
+  }
+  st.body = "<p>Set: " + html_escape(j->value("set", std::string("?"))) + " (" + sig(rocks, 6) + " rocks). " +
+            html_escape(need(*j, "small_face_filter", file).value("text", std::string())) + ".</p>" +
+            report::html_table({"statistic", "n", "mean", "± 95 %", "median", "min – max"}, rows, 1, 6);
+}
+
+// ---- generate ----------------------------------------------------------------------------------
+
+std::string settings_text(const json& s, const std::string& file) {
+  auto range = [&](const char* k) {
+    const json& r = need(s, k, file);
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number())
+      throw CliError(file + ": '" + std::string(k) + "' is not a range [lo, hi]");
+    return fixed(r[0].get<double>(), 3) + "–" + fixed(r[1].get<double>(), 3);
+  };
+  return "hard-core " + fixed(need_number(s, "hard_core_ratio", file), 3) + ", I/L " +
+         range("elongation_I_over_L_range") + ", S/I " + range("flatness_S_over_I_range") + ", " +
+         fixed(need_number(s, "chip_mean_count", file), 1) + " chips/rock (spread " +
+         fixed(need_number(s, "chip_count_spread", file), 2) + "), depth " + range("chip_depth_over_r_eq_range") + " r_eq";
+}
+
+void read_generate(const fs::path& dir, Stage& st) {
+  const std::string rel = "generated/rocks.shapes.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  check_format(*j, "format", "ballast-shapes", file, "a ballast shape set");
+  const json& prov = need(*j, "provenance", file);
+  if (!prov.contains("generator")) throw CliError(file + ": no generator provenance: not written by ballast generate");
+  st.ran = true;
+  const json& gen = prov.at("generator");
+  const json& res = need(prov, "result", file);
+  const double accepted = need_number(res, "accepted", file);
+  const double mass = need_number(res, "total_mass_kg", file);
+  std::string grading = "?";
+  if (gen.contains("grading_mm") && gen.at("grading_mm").is_array() && gen.at("grading_mm").size() == 2)
+    grading = sig(gen.at("grading_mm")[0].get<double>()) + "/" + sig(gen.at("grading_mm")[1].get<double>()) + " mm";
+  const std::string form = gen.contains("form") ? gen.at("form").value("spec", std::string("?")) : "?";
+  double rejected = 0;
+  if (res.contains("rejected") && res.at("rejected").is_object())
+    for (const auto& [k, v] : res.at("rejected").items())
+      if (v.is_number()) rejected += v.get<double>();
+  st.headline = sig(accepted, 6) + " rocks, " + sig(mass) + " kg, " + html_escape(grading) + ", " + html_escape(form);
+  std::vector<std::pair<std::string, std::string>> figs = {
+      {"rocks", sig(accepted, 6) + " (" + sig(rejected, 6) + " cells rejected)"},
+      {"total mass", sig(mass, 4) + " kg"},
+      {"grading (sieve interval)", html_escape(grading)},
+      {"form", html_escape(form)},
+      {"seed", gen.contains("seed") ? html_escape(gen.at("seed").dump()) : "?"},
+  };
+  if (!prov.contains("match")) {
+    st.headline += "; no --match (generator defaults)";
+    st.body = figures_table(figs) + "<p>Generated without <code>--match</code>: the generator's settings are its defaults.</p>";
+    return;
+  }
+  const json& m = prov.at("match");
+  const double before = need_number(m, "total_before", file), after = need_number(m, "total_after", file);
+  const json& check = need(m, "check", file);
+  const double cb = need_number(check, "total_before", file), ca = need_number(check, "total_after", file);
+  auto change = [](double b, double a) { return b > 0 ? " (" + fixed(100 * (a - b) / b, 0) + " %)" : std::string(); };
+  st.headline += "; match distance " + fixed(before, 2) + " → " + fixed(after, 2) + ", check " + fixed(cb, 2) + " → " +
+                 fixed(ca, 2) + change(cb, ca);
+  figs.push_back({"matched to", html_escape(m.value("target", std::string("?"))) + " (" +
+                                    sig(need_number(m, "target_rocks", file), 6) + " rocks)"});
+  figs.push_back({"search budget", sig(need_number(m, "evaluations", file), 6) + " evaluations of " +
+                                       sig(need_number(m, "rocks_per_evaluation", file), 6) + " rocks"});
+  figs.push_back({"summed KS distance, search sample (before → after)", fixed(before, 3) + " → " + fixed(after, 3) + change(before, after)});
+  figs.push_back({"summed KS distance, check sample of " + sig(need_number(check, "rocks", file), 6) + " rocks",
+                  fixed(cb, 3) + " → " + fixed(ca, 3) + change(cb, ca)});
+  figs.push_back({"settings before", html_escape(settings_text(need(m, "settings_before", file), file))});
+  figs.push_back({"settings found", html_escape(settings_text(need(m, "settings_after", file), file))});
+  st.body = figures_table(figs);
+  const json& db = need(m, "distance_before", file);
+  const json& da = need(m, "distance_after", file);
+  const json& cdb = need(check, "distance_before", file);
+  const json& cda = need(check, "distance_after", file);
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& [k, v] : db.items()) {
+    auto at = [&](const json& o) { return o.contains(k) && o.at(k).is_number() ? fixed(o.at(k).get<double>(), 3) : "–"; };
+    rows.push_back({html_escape(k), at(db), at(da), at(cdb), at(cda)});
+  }
+  rows.push_back({"<b>sum</b>", fixed(before, 3), fixed(after, 3), fixed(cb, 3), fixed(ca, 3)});
+  st.body += "<h3>Kolmogorov–Smirnov distance per statistic</h3>" +
+             report::html_table({"statistic", "search: before", "after", "check: before", "after"}, rows, 1, 5) +
+             "<p class=\"meta\">" + html_escape(need(m, "filter", file).value("text", std::string())) + ".</p>";
+}
+
+// ---- compare -----------------------------------------------------------------------------------
+
+void read_compare(const fs::path& dir, Stage& st) {
+  const std::string rel = "compare/compare.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  check_format(*j, "format", "ballast-compare", file, "the output of ballast compare");
+  st.ran = true;
+  const json& stats = need(*j, "statistics", file);
+  if (!stats.is_array()) throw CliError(file + ": 'statistics' is not an array");
+  size_t differ = 0, scale_free = 0, scale_free_differ = 0;
+  std::vector<std::string> same;
+  std::map<std::string, const json*> by_name;
+  for (const json& s : stats) {
+    const bool d = need(s, "differs", file).get<bool>();
+    const std::string unit = s.value("unit", std::string("1"));
+    const std::string name = need(s, "name", file).get<std::string>();
+    by_name[name] = &s;
+    differ += d;
+    if (unit == "1" || unit == "deg") {
+      ++scale_free;
+      scale_free_differ += d;
+    }
+    if (!d) same.push_back(s.value("label", name));
+  }
+  const std::string alpha = sig(need_number(*j, "alpha", file));
+  st.headline = std::to_string(differ) + " of " + std::to_string(stats.size()) + " statistics differ (scale-free: " +
+                std::to_string(scale_free_differ) + " of " + std::to_string(scale_free) + "), α = " + alpha;
+  const json& a = need(*j, "a", file);
+  const json& b = need(*j, "b", file);
+  std::vector<std::pair<std::string, std::string>> figs = {
+      {"A", html_escape(a.value("label", std::string("?")))},
+      {"B", html_escape(b.value("label", std::string("?")))},
+      {"statistics that differ (KS or AD p < α = " + alpha + ")", std::to_string(differ) + " of " + std::to_string(stats.size())},
+      {"of them scale-free (counts, ratios, angles)", std::to_string(scale_free_differ) + " of " + std::to_string(scale_free)},
+  };
+  std::string same_text;
+  for (const auto& s : same) same_text += (same_text.empty() ? "" : ", ") + s;
+  figs.push_back({"no significant difference", same_text.empty() ? "none" : html_escape(same_text)});
+  st.body = figures_table(figs);
+  std::vector<std::vector<std::string>> rows;
+  if (j->contains("seed_table") && j->at("seed_table").is_array())
+    for (const json& n : j->at("seed_table")) {
+      if (!n.is_string() || !by_name.count(n.get<std::string>())) continue;
+      const json& s = *by_name.at(n.get<std::string>());
+      const auto [f, u] = display_unit(s.value("unit", std::string("1")));
+      auto mean_ci = [&, f = f](const json& side) {
+        return sig(f * need_number(side, "mean", file), 4) + " ± " + sig(f * need_number(side, "ci_half_width", file), 2);
+      };
+      std::string row0 = (need(s, "differs", file).get<bool>() ? "!differs!" : "") +
+                         html_escape(s.value("label", n.get<std::string>()) + (u.empty() ? "" : " (" + u + ")"));
+      rows.push_back({row0, mean_ci(need(s, "a", file)), mean_ci(need(s, "b", file)),
+                      fixed(need_number(need(s, "ks", file), "d", file), 3), html_escape(s.value("verdict", std::string()))});
+    }
+  if (by_name.count("sieve_size_m")) {  // sets of different sizes: say which statistics to read
+    const json& s = *by_name.at("sieve_size_m");
+    const double ma = need_number(need(s, "a", file), "mean", file), mb = need_number(need(s, "b", file), "mean", file);
+    if (ma > 0 && mb > 0 && std::max(ma / mb, mb / ma) > 1.2)
+      st.body += "<p class=\"note\">The sets differ in size (mean sieve size " + fixed(1e3 * ma, 1) + " mm vs " +
+                 fixed(1e3 * mb, 1) + " mm), so the size statistics (lengths, areas, volumes) differ by construction; "
+                 "the scale-free ones (counts, ratios, angles) compare shape.</p>";
+  }
+  if (!rows.empty())
+    st.body += "<h3>The seed paper's check</h3>" +
+               report::html_table({"statistic", "A mean ± 95 %", "B mean ± 95 %", "KS D", "verdict"}, rows, 1, 4);
+  if (j->contains("notes") && j->at("notes").is_array())
+    for (const json& n : j->at("notes")) st.body += "<p class=\"note\">" + html_escape(n.is_string() ? n.get<std::string>() : n.dump()) + "</p>";
+}
+
+// ---- hummel ------------------------------------------------------------------------------------
+
+// Scalars of an object (and of its objects, one level down), as "key" / "object.key" rows.
+void scalar_rows(const json& j, const std::string& prefix, int depth, std::vector<std::vector<std::string>>& rows) {
+  for (const auto& [k, v] : j.items()) {
+    if (rows.size() >= 40) return;
+    if (v.is_object()) {
+      if (depth > 0) scalar_rows(v, prefix + k + ".", depth - 1, rows);
+    } else if (v.is_number()) {
+      rows.push_back({html_escape(prefix + k), sig(v.get<double>(), 6)});
+    } else if (v.is_string() || v.is_boolean()) {
+      std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+      if (s.size() > 160) s = s.substr(0, 157) + "…";
+      rows.push_back({html_escape(prefix + k), html_escape(s)});
+    }
+  }
+}
+
+void read_hummel(const fs::path& dir, Stage& st) {
+  const std::string rel = "hummel/summary.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
+  st.ran = true;
+  // One result per peak force ("series": [{peak_force_target_N, peak_force_N, breaks, ...}]), or one
+  // result at the top level.
+  std::vector<const json*> results;
+  if (j->contains("series") && j->at("series").is_array()) {
+    for (const json& r : j->at("series"))
+      if (r.is_object()) results.push_back(&r);
+  } else if (j->contains("result") && j->at("result").is_object()) {
+    results.push_back(&j->at("result"));
+  } else {
+    results.push_back(&*j);
+  }
+  std::vector<std::vector<std::string>> rows;
+  std::string headline;
+  for (const json* r : results) {
+    const auto target = any_number(*r, {"peak_force_target_N"});
+    const auto peak = any_number(*r, {"peak_force_N", "max_force_N", "peak_plate_force_N"});
+    const auto breaks = any_number(*r, {"breaks", "break_events", "breakages"});
+    const auto dmax = any_number(*r, {"max_displacement_m"});
+    const auto dperm = any_number(*r, {"permanent_displacement_m"});
+    const auto before = any_number(*r, {"rocks_before"}), after = any_number(*r, {"rocks_after"});
+    const auto wall = any_number(*r, {"wall_s"});
+    auto opt = [](const std::optional<double>& v, double f, int d) { return v ? fixed(f * *v, d) : std::string("–"); };
+    headline += std::string(headline.empty() ? "" : "; ") + (target ? "to " + sig(1e-3 * *target, 4) + " kN: " : "") +
+                (peak ? "peak force " + fixed(1e-3 * *peak, 1) + " kN" : "peak force not in summary.json") +
+                (breaks ? ", " + sig(*breaks, 6) + " breaks" : "");
+    rows.push_back({opt(target, 1e-3, 1), opt(peak, 1e-3, 1), opt(dmax, 1e3, 2), opt(dperm, 1e3, 2),
+                    breaks ? sig(*breaks, 6) : "–",
+                    (before ? sig(*before, 6) : "–") + " → " + (after ? sig(*after, 6) : "–"), opt(wall, 1, 1)});
+  }
+  st.headline = html_escape(headline);
+  st.body = report::html_table({"peak target kN", "peak reached kN", "max displacement mm", "permanent mm", "breaks",
+                                "rocks before → after", "wall s"},
+                               rows, 0, 7);
+  std::vector<std::vector<std::string>> more;
+  for (const char* k : {"filling", "result"})
+    if (j->contains(k) && j->at(k).is_object()) scalar_rows(j->at(k), std::string(k) + ".", 0, more);
+  scalar_rows(*j, "", 0, more);
+  if (!more.empty())
+    st.body += "<h3>Filling and other figures</h3>" + report::html_table({"summary.json", "value"}, more, 1, 1) +
+               "<p class=\"meta\">Settings and the whole record: summary.json and report.html.</p>";
+}
+
+// ---- times -------------------------------------------------------------------------------------
+
+// "name<TAB or spaces>seconds" per line, as scripts/main-job.sh writes.
+std::vector<std::pair<std::string, double>> read_times(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CliError("--times: cannot open '" + path + "'");
+  std::vector<std::pair<std::string, double>> out;
+  std::string line;
+  int no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string name, secs, extra;
+    ls >> name >> secs;
+    if (name.empty() || secs.empty() || (ls >> extra))
+      throw CliError("--times: " + path + " line " + std::to_string(no) + ": expected 'STAGE SECONDS', got '" + line + "'");
+    const double s = parse_number(secs, "--times: " + path + " line " + std::to_string(no));
+    if (s < 0) throw CliError("--times: " + path + " line " + std::to_string(no) + ": negative time");
+    out.emplace_back(name, s);
+  }
+  return out;
+}
+
+// ---- the page ----------------------------------------------------------------------------------
+
+int run(Args& args) {
+  const auto times_path = args.value("times");
+  args.finish();
+  if (args.positionals().size() != 1)
+    throw CliError("expected one DIR: the output folder of the main job (see --help)");
+  const fs::path dir = args.positionals()[0];
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw CliError(dir.string() + ": not a directory");
+  std::vector<std::pair<std::string, double>> times;
+  if (times_path) times = read_times(*times_path);
+
+  std::vector<Stage> stages = {
+      make_stage("convert", "1. Scans to convex polyhedra (ballast convert)", "convert/convert.json", {}),
+      make_stage("stats", "2. Shape statistics of the converted rocks (ballast stats)", "stats/summary.json", {"convert"}),
+      make_stage("generate", "3. A matched generated set (ballast generate --match)", "generated/rocks.shapes.json", {"convert"}),
+      make_stage("compare", "4. Generated vs converted (ballast compare)", "compare/compare.json", {"convert", "generate"}),
+      make_stage("hummel", "5. Hummel test on the generated set (ballast hummel)", "hummel/summary.json", {"generate"}),
+  };
+  void (*const readers[])(const fs::path&, Stage&) = {read_convert, read_stats, read_generate, read_compare, read_hummel};
+  for (size_t i = 0; i < stages.size(); ++i) {
+    try {
+      readers[i](dir, stages[i]);
+    } catch (const json::exception& e) {  // a value of the wrong type: name the file
+      throw CliError((dir / stages[i].primary).string() + ": unexpected content (" + e.what() + ")");
+    }
+  }
+  stages[0].links = {{"convert/index.html", "scan beside polyhedron (3D)"}, {"convert/convert.json", "convert.json"},
+                     {"convert/shapes.shapes.json", "shapes.shapes.json"}};
+  stages[1].links = {{"stats/summary.json", "summary.json"}, {"stats/shapes.csv", "shapes.csv"}};
+  stages[2].links = {{"generated/rocks.shapes.json", "rocks.shapes.json (provenance: generator, match)"}};
+  stages[3].links = {{"compare/report.html", "report.html"}, {"compare/compare.json", "compare.json"}};
+  stages[4].links = {{"hummel/report.html", "report.html"}, {"hummel/summary.json", "summary.json"}};
+  size_t ran = 0;
+  for (auto& s : stages) {
+    ran += s.ran;
+    if (fs::exists(dir / "logs" / (s.key + ".log"), ec)) s.links.push_back({"logs/" + s.key + ".log", "console output"});
+  }
+  if (ran == 0)
+    throw CliError(dir.string() + ": holds none of convert/convert.json, stats/summary.json, generated/rocks.shapes.json, "
+                   "compare/compare.json, hummel/summary.json (expected the output folder of scripts/main-job.sh)");
+
+  auto time_of = [&](const std::string& key) -> std::string {
+    for (const auto& [n, s] : times)
+      if (n == key) return fixed(s, 1) + " s";
+    return "";
+  };
+  auto stale = [&](const Stage& s) -> std::string {
+    if (!s.ran) return "";
+    const double t = mtime(dir, s.primary);
+    std::string older;
+    for (const auto& up : s.inputs_from)
+      for (const auto& u : stages)
+        if (u.key == up && u.ran && mtime(dir, u.primary) > t) older += (older.empty() ? "" : ", ") + u.key;
+    return older.empty() ? "" : "older than the output of " + older + ": re-run this stage";
+  };
+
+  std::string body = "<h1>ballast: the main job</h1>\n<p class=\"meta\">" + html_escape(fs::absolute(dir).lexically_normal().string()) +
+                     " — scans → polyhedra → statistics → matched generated rocks → comparison → Hummel test. "
+                     "Written by <code>ballast report-index</code> " BALLAST_VERSION
+                     " from the stages' own files; every figure below is read from them.</p>\n";
+  std::vector<std::vector<std::string>> overview;
+  for (const auto& s : stages) {
+    const std::string warn = stale(s);
+    overview.push_back({"<a href=\"#" + s.key + "\">" + html_escape(s.key) + "</a>",
+                        s.ran ? (warn.empty() ? "ran" : "<span class=\"missing\">ran; " + html_escape(warn) + "</span>")
+                              : "<span class=\"missing\">not run</span>",
+                        s.ran ? s.headline : "", link_list(dir, s.links), html_escape(time_of(s.key))});
+  }
+  body += "<h2>Stages</h2>" + report::html_table({"stage", "status", "key figures", "outputs", "time"}, overview, 4, 5);
+
+  for (const auto& s : stages) {
+    body += "<div class=\"stage\"><h2 id=\"" + s.key + "\">" + html_escape(s.title) + "</h2>\n";
+    if (!s.ran) {
+      body += "<p class=\"warn\"><b>not run</b>: " + html_escape(s.primary) + " is absent in this folder.";
+      if (s.key == "hummel") body += " (The Hummel command may not be in this build yet: <code>ballast hummel --help</code>.)";
+      body += "</p></div>\n";
+      continue;
+    }
+    body += "<p>Outputs: " + link_list(dir, s.links) + ". Written " + html_escape(utc_text(mtime(dir, s.primary))) +
+            (time_of(s.key).empty() ? "" : ", took " + html_escape(time_of(s.key))) + ".</p>\n";
+    const std::string warn = stale(s);
+    if (!warn.empty()) body += "<p class=\"warn\">" + html_escape(s.primary + " is " + warn) + ".</p>";
+    body += s.body + "</div>\n";
+  }
+  if (!times.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    double total = 0;
+    for (const auto& [n, t] : times) {
+      rows.push_back({html_escape(n), fixed(t, 1)});
+      total += t;
+    }
+    rows.push_back({"<b>total</b>", fixed(total, 1)});
+    body += "<h2 id=\"times\">Times</h2>" + report::html_table({"step", "seconds"}, rows, 1, 2) +
+            "<p class=\"meta\">Wall-clock seconds per step, from " + html_escape(*times_path) + ".</p>";
+  }
+  body +=
+      "<style>.missing { color: #a04000; } .stage { break-inside: auto; } td a { white-space: nowrap; }</style>\n";
+
+  const fs::path out = dir / "index.html";
+  io::write_file_atomically(out.string(), [&](std::ostream& os) { os << report::html_page("ballast: the main job", body); });
+  std::string ran_list, missing_list;
+  for (const auto& s : stages) {
+    std::string& list = s.ran ? ran_list : missing_list;
+    list += (list.empty() ? "" : ", ") + s.key;
+  }
+  std::printf("wrote %s: %zu of %zu stages (%s)%s\n", out.string().c_str(), ran, stages.size(), ran_list.c_str(),
+              missing_list.empty() ? "" : ("; not run: " + missing_list).c_str());
+  return 0;
+}
+
+}  // namespace
+
+const Command kReportIndex{
+    "report-index", "one page (DIR/index.html) linking the main job's stage reports, with their key figures",
+    "usage: ballast report-index DIR [--times FILE]\n"
+    "\n"
+    "Reads the outputs of the main job's stages in DIR (scripts/main-job.sh writes them to out/) and writes\n"
+    "DIR/index.html: one self-contained page (no external resources; prints) with a row per stage, links to\n"
+    "its reports and files, and its key figures taken from its JSON output:\n"
+    "  convert/convert.json         scans converted, faces, fidelity (rms and Hausdorff distance, volume)\n"
+    "  stats/summary.json           rocks and the main shape statistics\n"
+    "  generated/rocks.shapes.json  rocks, mass, grading; with --match: KS distances before and after, on\n"
+    "                               the search and the check sample, and the settings found\n"
+    "  compare/compare.json         statistics that differ (all and scale-free), the seed paper's table\n"
+    "  hummel/summary.json          peak force, breaks and the summary's other figures\n"
+    "Links also convert/index.html, compare/report.html, hummel/report.html and logs/<stage>.log when present.\n"
+    "A stage whose file is absent is shown as \"not run\"; one older than its inputs is flagged. A file that\n"
+    "is present but not valid is an error.\n"
+    "  --times FILE   wall-clock times, one 'STAGE SECONDS' line per step, shown in the page\n",
+    run,
+    {}};
+
+}  // namespace ballast::cli

@@ -27,3 +27,13 @@ if(SIM_TESTS AND TARGET ballast::sim)
   ballast_target_defaults(test_sim)
   catch_discover_tests(test_sim PROPERTIES LABELS unit)
 endif()
+
+# A ';' in a test name splits it into a CMake list: CTest then runs a filter that matches nothing and
+# reports a pass. Refuse such names at configure time.
+file(GLOB_RECURSE ALL_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${ALL_TEST_SOURCES})
+  file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(bad)
+    message(FATAL_ERROR "${src}: a test name contains ';' (CTest would run nothing and pass): ${bad}")
+  endif()
+endforeach()

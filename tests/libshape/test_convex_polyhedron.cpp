@@ -175,7 +175,7 @@ TEST_CASE("triangulated input is merged into polygon faces", "[kernel]") {
   CHECK(p.num_edges() == 12);
 }
 
-TEST_CASE("rigid transforms keep mass properties; principal frame", "[kernel]") {
+TEST_CASE("rigid transforms keep mass properties and the principal frame", "[kernel]") {
   Rng rng(7);
   for (const auto& p : random_family(rng, 50)) {
     const Mat3 R = random_rotation(rng).toRotationMatrix();

@@ -98,7 +98,7 @@ TEST_CASE("generate: chip counts are Poisson with the stated mean and spread", "
   CHECK(z2 / 20000 == Approx(1.0 / 3.0).epsilon(0.03));
 }
 
-TEST_CASE("generate: chipping off is the plain generator exactly; on, the same rocks gain faces", "[generate]") {
+TEST_CASE("generate: chipping off is the plain generator exactly and on the same rocks gain faces", "[generate]") {
   GeneratorSettings plain;
   plain.count = 400;
   plain.seed = 8;

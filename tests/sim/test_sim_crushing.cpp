@@ -175,7 +175,7 @@ TEST_CASE("a break conserves mass, linear and angular momentum, and keeps the ri
     if (f.dynamic()) CHECK(f.generation == 1);
 }
 
-TEST_CASE("the crush test: rise, break with a force drop, recovery, a second break; deterministic", "[sim][crushing][slow]") {
+TEST_CASE("the crush test: rise, break with a force drop, recovery, a second break, deterministic", "[sim][crushing][slow]") {
   const fs::path dir = fs::temp_directory_path() / ("ballast_crush_" + std::to_string(::getpid()));
   CrushTestSettings s;
   s.vtk = false;

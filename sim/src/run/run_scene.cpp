@@ -13,6 +13,7 @@
 #include "ballast/shape/io/vtk.h"
 #include "ballast/sim/checkpoint.h"
 #include "ballast/sim/sim_error.h"
+#include "ballast/sim/vtk_frames.h"
 
 namespace ballast::sim {
 namespace {
@@ -93,19 +94,9 @@ class Outputs {
   void frame(const World& w) {
     if (!sc_.output.vtk || w.step == last_frame_) return;
     last_frame_ = w.step;
-    char name[64];
-    std::snprintf(name, sizeof name, "%09lld", static_cast<long long>(w.step));
-    std::vector<ConvexPolyhedron> polys;
-    std::vector<int> ids;
-    for (const Body& b : w.bodies)
-      if (!b.facet) {
-        polys.push_back(world_polyhedron(b));
-        ids.push_back(static_cast<int>(b.id));
-      }
-    const std::string bodies = std::string("bodies_") + name + ".vtp", contacts = std::string("contacts_") + name + ".vtp";
-    io::write_vtp(polys, dir_ + "/vtk/" + bodies, &ids);
+    const std::string bodies = write_bodies_frame(w, dir_ + "/vtk", body_frames_);
+    const std::string contacts = "contacts_" + bodies.substr(7);  // bodies_<step>.vtp -> contacts_<step>.vtp
     write_contact_vtp(w, dir_ + "/vtk/" + contacts);
-    body_frames_.push_back({w.time_s, bodies});
     contact_frames_.push_back({w.time_s, contacts});
     if (walls_written_) return;
     std::vector<ConvexPolyhedron> walls;

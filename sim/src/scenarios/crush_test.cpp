@@ -11,6 +11,7 @@
 #include "ballast/sim/scene.h"
 #include "ballast/sim/sim_error.h"
 #include "ballast/sim/stages.h"
+#include "ballast/sim/vtk_frames.h"
 
 namespace ballast::sim {
 namespace {
@@ -95,20 +96,9 @@ nlohmann::json run_crush_test(const ConvexPolyhedron& input, const CrushTestSett
 
   fs::create_directories(out);
   if (s.vtk) fs::create_directories(out + "/vtk");
-  std::vector<std::pair<double, std::string>> frames;
+  FrameList frames;
   auto frame = [&] {
-    if (!s.vtk) return;
-    std::vector<ConvexPolyhedron> polys;
-    std::vector<int> ids;
-    for (const Body& b : sim.world().bodies)
-      if (!b.facet) {
-        polys.push_back(world_polyhedron(b));
-        ids.push_back(static_cast<int>(b.id));
-      }
-    char name[48];
-    std::snprintf(name, sizeof name, "bodies_%09lld.vtp", static_cast<long long>(sim.world().step));
-    io::write_vtp(polys, out + "/vtk/" + name, &ids);
-    frames.push_back({sim.world().time_s, name});
+    if (s.vtk) write_bodies_frame(sim.world(), out + "/vtk", frames);
   };
 
   auto plate_body = [&]() -> Body& {

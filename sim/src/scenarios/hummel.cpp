@@ -17,6 +17,7 @@
 #include "ballast/shape/shape_stats/sieve_size.h"
 #include "ballast/sim/scene.h"
 #include "ballast/sim/sim_error.h"
+#include "ballast/sim/vtk_frames.h"
 
 namespace ballast::sim {
 namespace {
@@ -386,20 +387,9 @@ nlohmann::json load_hummel(const io::ShapeSet& pack, const HummelSettings& s, co
     c.peak = peak;
     c.psd_before = passing_percent(before);
     c.before_svg = sample_svg(sim.world(), 320, "sample before loading");
-    std::vector<std::pair<double, std::string>> frames;
+    FrameList frames;
     auto frame = [&] {
-      if (!s.vtk) return;
-      std::vector<ConvexPolyhedron> polys;
-      std::vector<int> ids;
-      for (const Body& b : sim.world().bodies)
-        if (!b.facet) {
-          polys.push_back(world_polyhedron(b));
-          ids.push_back(static_cast<int>(b.id));
-        }
-      char name[48];
-      std::snprintf(name, sizeof name, "bodies_%09lld.vtp", static_cast<long long>(sim.world().step));
-      io::write_vtp(polys, sub + "/vtk/" + name, &ids);
-      frames.push_back({sim.world().time_s, name});
+      if (s.vtk) write_bodies_frame(sim.world(), sub + "/vtk", frames);
     };
     frame();
     Body* P = &sim.world().bodies[plate];

@@ -26,15 +26,9 @@ inline int add_rock(World& w, const ConvexPolyhedron& p, int material = 0) {
   return w.add(make_body(p, material, BodyKind::dynamic, w.materials[material].density_kg_m3));
 }
 
-// Fixed facets (their solids) of material `material`.
+// Fixed facets (their solids) of material `material`: the scene loader's own function.
 inline void add_facets(World& w, const std::vector<Facet>& facets, int material, double thickness = 0.05) {
-  const auto solids = facet_solids(facets, thickness);
-  for (size_t i = 0; i < solids.size(); ++i) {
-    Body b = make_body(solids[i], material, BodyKind::fixed, 0.0);
-    b.facet = true;
-    b.facet_normal_local = b.q.conjugate() * facets[i].normal();
-    w.add(std::move(b));
-  }
+  add_wall_facets(w, facets, material, thickness);
 }
 
 // Sum of the forces on the fixed bodies (what the walls carry), N.

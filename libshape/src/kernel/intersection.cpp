@@ -4,7 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
-#include "kernel/polytope_clipper.h"
+#include "kernel/vertex_clipper.h"
 
 namespace ballast {
 namespace {
@@ -73,7 +73,7 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
     const double k = O.planes[j].n.dot(u);
     if (k < first_key) { first_key = k; first = j; }
   }
-  thread_local detail::PolytopeClipper clipper;
+  thread_local detail::VertexClipper clipper;
   auto emptied_by = [&](int j) {
     if (all_outside(O.planes[j], S.vertices, eps)) out.separating_plane = j + o_offset;
     return false;
@@ -82,38 +82,36 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
                                       S.vertex_faces, s_offset, S.bounds, O.planes[first].n, O.planes[first].d,
                                       first + o_offset, eps)) {
     // S wholly on or outside the first plane: it separates (the clipper has just checked every vertex).
-    if (clipper.all_outside_first()) {
-      out.separating_plane = first + o_offset;
-      return false;
-    }
-    return emptied_by(first);
+    out.separating_plane = first + o_offset;
+    return false;
   }
-  // The rest, deepest into the piece's bounding box first, the depth taken again after every cut
-  // (the box shrinks): deep cuts leave less for the others. A plane that misses the box can never
-  // cut again and leaves the list. Branch-free selection: which planes reach is unpredictable.
+  // The rest, deepest into the piece's bounding box first: deep cuts leave less for the others. The
+  // depths are taken once; the box shrinks with every cut, so a plane taken later may no longer
+  // reach it, which clip() sees from the box alone. A plane that misses the box at the start can
+  // never cut and is left out. Branch-free selection: which planes reach is unpredictable.
   thread_local std::vector<int> cand;
+  thread_local std::vector<double> depth;
   cand.resize(O.planes.size());
+  depth.resize(O.planes.size());
   int n_cand = 0;
   for (int j = 0; j < static_cast<int>(O.planes.size()); ++j) {
+    const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
     cand[n_cand] = j;
-    n_cand += (j != first) & (clipper.box_reach(O.planes[j].n, O.planes[j].d) > eps);
+    depth[n_cand] = reach;
+    n_cand += (j != first) & (reach > eps);
   }
   while (n_cand > 0) {
-    double best = eps;
-    int best_at = 0, m = 0;
-    for (int i = 0; i < n_cand; ++i) {
-      const int j = cand[i];
-      const double reach = clipper.box_reach(O.planes[j].n, O.planes[j].d);
-      const bool deeper = reach > best;
-      best = deeper ? reach : best;
-      best_at = deeper ? m : best_at;
-      cand[m] = j;
-      m += reach > eps;
+    double best = depth[0];
+    int best_at = 0;
+    for (int i = 1; i < n_cand; ++i) {
+      const bool deeper = depth[i] > best;
+      best = deeper ? depth[i] : best;
+      best_at = deeper ? i : best_at;
     }
-    if (m == 0) break;
     const int j = cand[best_at];
-    cand[best_at] = cand[--m];
-    n_cand = m;
+    --n_cand;
+    cand[best_at] = cand[n_cand];
+    depth[best_at] = depth[n_cand];
     const Plane& p = O.planes[j];
     if (!clipper.clip(p.n, p.d, j + o_offset, eps)) return emptied_by(j);
   }
@@ -125,17 +123,7 @@ bool intersect(const PolyhedronView& a, const PolyhedronView& b, Overlap& out, c
   out.centroid = centroid;
 
   // Crossing segments: edges of the overlap between a face of A (label < na) and a face of B.
-  const auto& pos = clipper.positions();
-  for (int f = 0; f < clipper.num_faces(); ++f) {
-    const int label = clipper.face_label(f);
-    if (label < 0 || label >= na) continue;
-    const int begin = clipper.loop_begin(f), end = clipper.loop_end(f);
-    for (int k = begin; k < end; ++k) {
-      const int nbr = clipper.loop_neighbour(k);
-      if (nbr >= na && nbr < na + nb)
-        out.crossings.push_back({pos[clipper.loop_vertex(k)], pos[clipper.loop_vertex(k + 1 < end ? k + 1 : begin)]});
-    }
-  }
+  clipper.crossings(na, out.crossings);
   return true;
 }
 

@@ -4,9 +4,6 @@
 #include <array>
 #include <cmath>
 #include <functional>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
 
 namespace ballast::detail {
 
@@ -74,33 +71,9 @@ void PolytopeClipper::set_polyhedron(std::span<const Vec3> vertices, std::span<c
 
 void PolytopeClipper::update_bounds() {
   const Polytope& P = *cur_;
-#ifdef __SSE2__
-  // x and y side by side in one register (SSE2 is part of x86-64): half the min/max instructions.
-  // _mm_min_pd(p, m) is p < m ? p : m, exactly std::min(m, p).
-  __m128d xy0 = _mm_loadu_pd(P.pos[0].data()), xy1 = xy0;
-  double z0 = P.pos[0].z(), z1 = z0;
-  for (int i = 1; i < P.nv; ++i) {
-    const __m128d xy = _mm_loadu_pd(P.pos[i].data());
-    xy0 = _mm_min_pd(xy, xy0);
-    xy1 = _mm_max_pd(xy, xy1);
-    z0 = std::min(z0, P.pos[i].z());
-    z1 = std::max(z1, P.pos[i].z());
-  }
-  _mm_storeu_pd(lo_.data(), xy0);
-  _mm_storeu_pd(hi_.data(), xy1);
-  lo_.z() = z0;
-  hi_.z() = z1;
-#else
-  double x0 = P.pos[0].x(), x1 = x0, y0 = P.pos[0].y(), y1 = y0, z0 = P.pos[0].z(), z1 = z0;
-  for (int i = 1; i < P.nv; ++i) {
-    const Vec3& p = P.pos[i];
-    x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());
-    y0 = std::min(y0, p.y()); y1 = std::max(y1, p.y());
-    z0 = std::min(z0, p.z()); z1 = std::max(z1, p.z());
-  }
-  lo_ = Vec3(x0, y0, z0);
-  hi_ = Vec3(x1, y1, z1);
-#endif
+  BoxAccumulator box(P.pos[0]);
+  for (int i = 1; i < P.nv; ++i) box.add(P.pos[i]);
+  box.store(lo_, hi_);
 }
 
 bool PolytopeClipper::has_label_in(int lo, int hi) const {
@@ -218,63 +191,6 @@ inline int PolytopeClipper::cut_vertex(int a, int b, const Vec3* src, Vec3* dst)
   dst[v] = src[lo] + t * (src[hi] - src[lo]);
   cut_table_[h] = {lo, hi, v, stamp_};
   return v;
-}
-
-bool PolytopeClipper::set_clipped_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start,
-                                             std::span<const int> face_indices, std::span<const int> face_neighbours,
-                                             std::span<const int> vertex_face_start, std::span<const int> vertex_faces,
-                                             int label_offset, const Aabb& bounds, const Vec3& n, double d, int label,
-                                             double eps) {
-  const int nv = static_cast<int>(vertices.size());
-  const int nf = static_cast<int>(face_start.size()) - 1;
-  const int nl = static_cast<int>(face_indices.size());
-  int n_in, n_out;
-  classify(vertices.data(), nv, n, d, eps, n_in, n_out);
-  all_outside_first_ = false;
-  if (n_in == 0 && n_out > 0 && box_reach_of(bounds.lo, bounds.hi, n, d) > eps) {  // what clip() would conclude, without the copy
-    all_outside_first_ = true;
-    make_empty();
-    return false;
-  }
-  if (n_out == 0 || n_in == 0) {  // nothing cut (or a flat body on the plane): the general path says which
-    set_polyhedron(vertices, face_start, face_indices, face_neighbours, label_offset, bounds);
-    return n_in == 0 ? clip(n, d, label, eps) : true;
-  }
-  // The faces that keep something are exactly those around a vertex strictly inside.
-  if (face_mark_.size() < static_cast<size_t>(nf)) face_mark_.resize(nf);
-  std::fill(face_mark_.begin(), face_mark_.begin() + nf, 0);
-  marked_faces_.clear();
-  for (int v = 0; v < nv; ++v)
-    if (side_[v] < 0)
-      for (int k = vertex_face_start[v]; k < vertex_face_start[v + 1]; ++k)
-        if (!face_mark_[vertex_faces[k]]) {
-          face_mark_[vertex_faces[k]] = 1;
-          marked_faces_.push_back(vertex_faces[k]);
-        }
-  Polytope& Q = *cur_;
-  const int mf = static_cast<int>(marked_faces_.size());
-  Q.reserve(nv + nl / 2 + 1, mf + 1, nl + 2 * mf + 1);
-  compact_kept(vertices.data(), nv, Q);
-  next_stamp(static_cast<size_t>(nl) / 2);
-  on_edges_.clear();
-  cap_.clear();
-  int w = 0, nfo = 0;
-  Q.face_start[0] = 0;
-  for (int f : marked_faces_) {
-    cut_face(face_indices.data(), [&](int k) { return face_neighbours[k] + label_offset; }, face_start[f],
-             face_start[f + 1], f + label_offset, vertices.data(), Q, w, label);
-    Q.face_label[nfo++] = f + label_offset;
-    Q.face_start[nfo] = w;
-  }
-  relabel_on_edges(Q, nfo, label, [&](int l) {
-    const int g = l - label_offset;
-    return g >= 0 && g < nf && !face_mark_[g];
-  });
-  Q.nv = n_new_;
-  Q.nf = nfo;
-  Q.nl = w;
-  update_bounds();
-  return close_cap(label);
 }
 
 bool PolytopeClipper::clip(const Vec3& n, double d, int label, double eps) {

@@ -1,5 +1,6 @@
-// PolytopeClipper: a small convex polytope that is cut by planes in place. The one engine behind
-// half-space intersection, cutting a rock in two, and the overlap of two rocks.
+// PolytopeClipper: a small convex polytope that is cut by planes in place. The engine behind
+// half-space intersection and cutting a rock in two (the overlap of two rocks has its own,
+// VertexClipper: vertex_clipper.h).
 //
 // The polytope is a set of faces, each a loop of vertex indices (counter-clockwise seen from outside)
 // carrying a label (which plane made it) and, per edge, the label of the face across that edge. Labels
@@ -14,10 +15,59 @@
 #include <functional>
 #include <span>
 #include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "ballast/shape/convex_polyhedron.h"
 
 namespace ballast::detail {
+
+// The box around points added one by one (the clippers' boxes after a cut).
+class BoxAccumulator {
+ public:
+  explicit BoxAccumulator(const Vec3& p) {
+#ifdef __SSE2__
+    xy0_ = xy1_ = _mm_loadu_pd(p.data());
+#else
+    lo_ = hi_ = p;
+#endif
+    z0_ = z1_ = p.z();
+  }
+  void add(const Vec3& p) {
+#ifdef __SSE2__
+    // x and y side by side in one register (SSE2 is part of x86-64): half the min/max instructions.
+    // _mm_min_pd(p, m) is p < m ? p : m, exactly std::min(m, p).
+    const __m128d xy = _mm_loadu_pd(p.data());
+    xy0_ = _mm_min_pd(xy, xy0_);
+    xy1_ = _mm_max_pd(xy, xy1_);
+#else
+    lo_.x() = std::min(lo_.x(), p.x()); hi_.x() = std::max(hi_.x(), p.x());
+    lo_.y() = std::min(lo_.y(), p.y()); hi_.y() = std::max(hi_.y(), p.y());
+#endif
+    z0_ = std::min(z0_, p.z());
+    z1_ = std::max(z1_, p.z());
+  }
+  void store(Vec3& lo, Vec3& hi) const {
+#ifdef __SSE2__
+    _mm_storeu_pd(lo.data(), xy0_);
+    _mm_storeu_pd(hi.data(), xy1_);
+#else
+    lo = lo_;
+    hi = hi_;
+#endif
+    lo.z() = z0_;
+    hi.z() = z1_;
+  }
+
+ private:
+#ifdef __SSE2__
+  __m128d xy0_, xy1_;
+#else
+  Vec3 lo_, hi_;
+#endif
+  double z0_, z1_;
+};
 
 class PolytopeClipper {
  public:
@@ -29,15 +79,6 @@ class PolytopeClipper {
   }
   void set_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start, std::span<const int> face_indices,
                       std::span<const int> face_neighbours, int label_offset, const Aabb& bounds);
-  // set_polyhedron followed by clip, in time proportional to what is kept: only the faces around
-  // vertices strictly inside the plane are visited (vertex_faces: the faces around each vertex).
-  // When set_clipped_polyhedron returns false: true if that was because no vertex lies strictly
-  // inside the plane (the plane separates), decided on every vertex with the same eps.
-  bool all_outside_first() const { return all_outside_first_; }
-  bool set_clipped_polyhedron(std::span<const Vec3> vertices, std::span<const int> face_start,
-                              std::span<const int> face_indices, std::span<const int> face_neighbours,
-                              std::span<const int> vertex_face_start, std::span<const int> vertex_faces,
-                              int label_offset, const Aabb& bounds, const Vec3& n, double d, int label, double eps);
 
   // Keeps the part with n·x - d <= 0 (n need not be unit; eps is in the units of n·x - d).
   // The new face gets `label`. Returns false when nothing with volume is left (the polytope is emptied).
@@ -108,12 +149,10 @@ class PolytopeClipper {
   std::vector<signed char> side_;
   std::vector<int> remap_;
   int n_new_ = 0;
-  bool all_outside_first_ = false;
   struct CapEdge { int from, to, neighbour; };
   std::vector<CapEdge> cap_;
   std::vector<int> cap_next_;
-  std::vector<int> removed_labels_, on_edges_, marked_faces_;
-  std::vector<char> face_mark_;
+  std::vector<int> removed_labels_, on_edges_;
   // Crossing points of this clip, by edge (open addressing); entries of older clips are stale by
   // their stamp. Sized to at least twice the number of edges, so it never fills.
   struct CutSlot { int a = 0, b = 0, v = 0; unsigned stamp = 0; };

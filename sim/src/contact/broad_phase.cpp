@@ -2,12 +2,24 @@
 // narrow phase first compares the current boxes, then computes the overlap.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <unordered_map>
 
 #include "ballast/sim/stages.h"
 
 namespace ballast::sim {
 namespace {
+
+// The low 21 bits of x spread to every third bit (bit i to bit 3 i), for 63-bit Morton codes.
+std::uint64_t interleave3(int x) {
+  std::uint64_t v = static_cast<std::uint32_t>(x) & 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
 
 class BroadPhase final : public Stage {
  public:
@@ -54,6 +66,8 @@ class BroadPhase final : public Stage {
     };
 
     std::vector<std::pair<int, int>> pairs;
+    // Morton code of each small body's grid cell (large bodies: last), for the contact law's order.
+    std::vector<std::uint64_t> morton(n, ~0ull);
     if (!small.empty()) {
       // Sort the small bodies by cell of their box centre; neighbours are in the 27 adjacent cells.
       struct Entry {
@@ -79,6 +93,7 @@ class BroadPhase final : public Stage {
         const int cx = static_cast<int>(std::floor(c.x())), cy = static_cast<int>(std::floor(c.y())),
                   cz = static_cast<int>(std::floor(c.z()));
         entries.push_back({key_of(cx, cy, cz), i, cx, cy, cz});
+        morton[i] = interleave3(cx) << 2 | interleave3(cy) << 1 | interleave3(cz);
       }
       std::sort(entries.begin(), entries.end(),
                 [](const Entry& a, const Entry& b) { return a.key != b.key ? a.key < b.key : a.body < b.body; });
@@ -134,6 +149,21 @@ class BroadPhase final : public Stage {
       if (it != old.end()) c.state = it->second;
     }
     w.contacts = std::move(contacts);
+
+    // The contact law visits the contacts by the Morton code of the grid cell of whichever of their
+    // two bodies comes first in that order, a body's contacts together: consecutive contacts share
+    // bodies or touch neighbours, so a body's data is mostly still in the caches when its other
+    // contacts come, whereas index order (the input order, unrelated to position) loads it again for
+    // nearly every contact. Contacts are independent, so the order changes no result.
+    std::vector<std::tuple<std::uint64_t, int, int>> keyed(w.contacts.size());
+    for (size_t k = 0; k < keyed.size(); ++k) {
+      const Contact& c = w.contacts[k];
+      const int first = morton[c.b] < morton[c.a] ? c.b : c.a;
+      keyed[k] = {morton[first], first, static_cast<int>(k)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    w.contact_order.resize(keyed.size());
+    for (size_t k = 0; k < keyed.size(); ++k) w.contact_order[k] = std::get<2>(keyed[k]);
 
     // Per-body contact lists, in contact order (the fixed summation order).
     w.contact_start.assign(n + 1, 0);

@@ -57,9 +57,13 @@ class VolumetricLaw final : public Stage {
     const double dt = w.dt_s;
     const bool areas = sim.estimate_areas;
     const int nc = static_cast<int>(w.contacts.size());
+    const bool ordered = static_cast<int>(w.contact_order.size()) == nc;
     friction_.assign(nc, 0.0);
 #pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
-    for (int k = 0; k < nc; ++k) friction_[k] = update(w, w.contacts[k], dt, areas);
+    for (int k = 0; k < nc; ++k) {
+      const int c = ordered ? w.contact_order[k] : k;
+      friction_[c] = update(w, w.contacts[c], dt, areas);
+    }
     double dissipated = 0.0;
     for (double f : friction_) dissipated += f;  // fixed order
     w.energy.friction_J += dissipated;

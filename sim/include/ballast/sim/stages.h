@@ -12,7 +12,8 @@ std::unique_ptr<Stage> make_reset_forces();
 // "detect contacts": Verlet-list broad phase on a uniform grid (cell = largest dynamic body + margin;
 // walls and other large bodies are tested against the grid's bodies by box). Rebuilds when a body
 // may have moved by more than half the margin (translation + circumradius x rotation angle) or when
-// bodies changed; contact states are carried over by body id.
+// bodies changed; contact states are carried over by body id. Also sets the contact law's visiting
+// order (World::contact_order): by the Morton code of the grid cell, for cache locality.
 std::unique_ptr<Stage> make_broad_phase();
 // "contact law": Eliáš's volumetric law on the exact overlap of each candidate pair (parallel).
 std::unique_ptr<Stage> make_volumetric_law();

@@ -41,6 +41,9 @@ class World {
   // Per body, its contacts in ascending contact order: contact_refs[contact_start[i] .. [i+1]) holds
   // 2 k + (1 if the body is contact k's b). Rebuilt with the contact list.
   std::vector<int> contact_start, contact_refs;
+  // The order in which the contact law visits the contacts (by grid cell, for cache locality; no
+  // result depends on it). Rebuilt with the contact list.
+  std::vector<int> contact_order;
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;

@@ -25,7 +25,8 @@ if(SIM_TESTS AND TARGET ballast::sim)
   target_compile_definitions(test_sim PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
                                               BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   ballast_target_defaults(test_sim)
-  catch_discover_tests(test_sim PROPERTIES LABELS unit)
+  # Passive OpenMP waiting: with two tests sharing the cores, spinning threads slow each other tenfold.
+  catch_discover_tests(test_sim PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endif()
 
 # A ';' in a test name splits it into a CMake list: CTest then runs a filter that matches nothing and

@@ -1,5 +1,8 @@
 // `ballast`: one executable, git-style subcommands. Every failure is one line on stderr and a
 // non-zero exit code: 2 for bad usage or input, 1 for a failure while working.
+#include <unistd.h>
+
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 
@@ -28,6 +31,15 @@ void print_overview(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads that finish their share of a loop spin at the barrier by default (libgomp). When
+  // other processes share the cores (CI running two tests at once, a busy workstation), the spinning
+  // thread holds the core its partner needs: on the 2-core VM under load the Yade peer pack ran at
+  // 49 steps/s with 2 threads against 560 with passive waiting. libgomp reads its wait policy only at
+  // start-up, so unless the user set one, ballast restarts itself once with OMP_WAIT_POLICY=PASSIVE.
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // only returns on failure: carry on with the default policy
+  }
   if (argc < 2) {
     print_overview(std::cerr);
     return 2;

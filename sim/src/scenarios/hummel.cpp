@@ -202,6 +202,8 @@ void validate(const HummelSettings& s) {
   if (s.peak_forces_N.empty()) throw SimError("peak forces: give at least one");
   for (double f : s.peak_forces_N)
     if (!(f > 0.0)) throw SimError("peak force: expected a positive force in N");
+  if (!(s.deposit_friction_deg >= 0.0 && s.deposit_friction_deg < 90.0))
+    throw SimError("deposit_friction: expected an angle from 0 to below 90 degrees");
   if (!(s.deposit_damping >= 0.0 && s.deposit_damping < 1.0 && s.load_damping >= 0.0 && s.load_damping < 1.0))
     throw SimError("damping: expected factors from 0 to below 1");
   validate(s.crush);
@@ -229,6 +231,7 @@ nlohmann::json to_json(const HummelSettings& s) {
             {"settle_kinetic_J", s.settle_kinetic_J},
             {"settle_max_s", s.settle_max_s},
             {"deposit_damping", s.deposit_damping},
+            {"deposit_friction_deg", s.deposit_friction_deg},
             {"seed", s.seed}}},
           {"loading",
            {{"plate_speed_m_s", s.plate_speed_m_s},
@@ -269,7 +272,9 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
   // tube's inscribed circle), in rounds of fill_height; each rock randomly rotated.
   const double gap = (s.fill_spacing_factor - 1.0) * 0.5 * d_max;
   World w;
-  const Device dev = add_device(w, s);
+  HummelSettings deposit = s;
+  deposit.rock.friction_deg = deposit.steel.friction_deg = s.deposit_friction_deg;
+  const Device dev = add_device(w, deposit);
   Simulation sim(std::move(w), engine(s, s.deposit_damping));
   Rng rng(s.seed);
   size_t next = 0;

@@ -28,6 +28,9 @@ struct HummelSettings {
   double settle_kinetic_J = 1e-4;       // a round has settled when the kinetic energy falls below this
   double settle_max_s = 1.5;            // ... or after this long
   double deposit_damping = 0.3;
+  // Friction angle of every contact while the tube is filled (the rocks' and steel's own angles
+  // return for loading): a low value gives a denser pack, as tapping a real sample does.
+  double deposit_friction_deg = 30.96;
   std::uint64_t seed = 1;               // rock order and rotations
   // Loading.
   double plate_speed_m_s = 0.1;

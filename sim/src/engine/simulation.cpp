@@ -74,6 +74,9 @@ void Simulation::step() {
     const double crit = a_priori_dt();
     if (settings_.dt_s <= 0.0 && std::isfinite(crit) && world_.dt_s > settings_.dt_safety * crit)
       world_.dt_s = settings_.dt_safety * crit;
+    // The ledger sees added bodies where they were put, so that the potential energy they release
+    // falling counts as available to the blow-up guard from their first step.
+    update_energy();
   }
   estimate_areas = world_.step % settings_.dt_check_every == 0 || check_next_;
   check_next_ = false;

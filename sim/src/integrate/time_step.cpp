@@ -44,6 +44,7 @@ class TimeStepCheck final : public Stage {
       }
     }
     sim.contact_dt_s = dt_c;
+    const double safety = sim.settings().dt_safety;
     if (!(w.dt_s > dt_c)) return;
     std::ostringstream msg;
     msg.precision(3);
@@ -55,9 +56,9 @@ class TimeStepCheck final : public Stage {
         if (sim.notices().size() < 100) sim.notices().push_back(msg.str());
         break;
       case UnstablePolicy::adapt:
-        w.dt_s = sim.settings().dt_safety * dt_c;
+        w.dt_s = safety * dt_c;
         msg << "; time step reduced to " << w.dt_s << " s";
-        sim.notices().push_back(msg.str());
+        if (sim.notices().size() < 100) sim.notices().push_back(msg.str());
         break;
     }
   }

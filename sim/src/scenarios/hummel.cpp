@@ -202,6 +202,7 @@ void validate(const HummelSettings& s) {
   if (s.peak_forces_N.empty()) throw SimError("peak forces: give at least one");
   for (double f : s.peak_forces_N)
     if (!(f > 0.0)) throw SimError("peak force: expected a positive force in N");
+  pos(s.deposit_kv_N_m3, "deposit_kv");
   if (!(s.deposit_friction_deg >= 0.0 && s.deposit_friction_deg < 90.0))
     throw SimError("deposit_friction: expected an angle from 0 to below 90 degrees");
   if (!(s.deposit_damping >= 0.0 && s.deposit_damping < 1.0 && s.load_damping >= 0.0 && s.load_damping < 1.0))
@@ -232,6 +233,8 @@ nlohmann::json to_json(const HummelSettings& s) {
             {"settle_max_s", s.settle_max_s},
             {"deposit_damping", s.deposit_damping},
             {"deposit_friction_deg", s.deposit_friction_deg},
+            {"deposit_kv_N_m3", s.deposit_kv_N_m3},
+            {"deposit_note", "while filling, every contact has deposit_friction_deg and at most deposit_kv_N_m3; the trimmed pack settles again with the real materials"},
             {"seed", s.seed}}},
           {"loading",
            {{"plate_speed_m_s", s.plate_speed_m_s},
@@ -274,6 +277,8 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
   World w;
   HummelSettings deposit = s;
   deposit.rock.friction_deg = deposit.steel.friction_deg = s.deposit_friction_deg;
+  deposit.rock.kv_N_m3 = std::min(s.rock.kv_N_m3, s.deposit_kv_N_m3);
+  deposit.steel.kv_N_m3 = std::min(s.steel.kv_N_m3, s.deposit_kv_N_m3);
   const Device dev = add_device(w, deposit);
   Simulation sim(std::move(w), engine(s, s.deposit_damping));
   Rng rng(s.seed);
@@ -322,14 +327,27 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
   const int before_trim = sim.world().dynamic_count();
   const double H = s.sample_height_m;
   sim.world().remove_if([&](const Body& b) { return b.dynamic() && b.x.z() > H; });
-  steps += settle(sim, s, 0.05);
+  const std::int64_t deposit_steps = steps;
+  const double deposit_dt = sim.world().dt_s;
+  // The trimmed pack settles once more with the real materials (stiffer, rougher than while filling).
+  World real;
+  const Device dev_real = add_device(real, s);
+  for (const Body& b : sim.world().bodies)
+    if (b.dynamic()) real.add(make_body(world_polyhedron(b), dev_real.rock, BodyKind::dynamic, s.rock.density_kg_m3));
+  // The stiffer contacts start with the filling's overlaps, whose (now larger) elastic energy the
+  // ledger never saw put in: the blow-up guard, which compares kinetic energy with the ledger, is off
+  // for this settle; the time-step check and the non-finite guard stay on.
+  EngineSettings resettle = engine(s, s.deposit_damping);
+  resettle.blowup_factor = 1e30;
+  Simulation final_sim(std::move(real), resettle);
+  steps += settle(final_sim, s, 0.05);
   io::ShapeSet pack;
   pack.provenance = io::make_provenance();
   pack.provenance["source"] = "ballast hummel filling";
   pack.provenance["settings"] = to_json(s);
   int k = 0;
   double solid = 0.0;
-  for (const Body& b : sim.world().bodies)
+  for (const Body& b : final_sim.world().bodies)
     if (b.dynamic()) {
       io::ShapeEntry e;
       e.name = "rock_" + std::to_string(k++);
@@ -353,7 +371,9 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
                   {"sample_mass_kg", solid * s.rock.density_kg_m3},
                   {"porosity_below_sample_height", 1.0 - solid / (area * H)},
                   {"steps", steps},
-                  {"dt_s", sim.world().dt_s},
+                  {"deposit_steps", deposit_steps},
+                  {"deposit_dt_s", deposit_dt},
+                  {"dt_s", final_sim.world().dt_s},
                   {"wall_s", seconds_since(t0)},
                   {"pack_files", {"pack.shapes.json", "pack.txt"}}};
   }

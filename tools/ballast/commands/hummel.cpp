@@ -54,7 +54,7 @@ void apply_config(const std::string& path, sim::HummelSettings& s) {
       {"plate_thickness_m", &s.plate_thickness_m},       {"fill_spacing_factor", &s.fill_spacing_factor},
       {"fill_height_m", &s.fill_height_m},               {"settle_kinetic_J", &s.settle_kinetic_J},
       {"settle_max_s", &s.settle_max_s},                 {"deposit_damping", &s.deposit_damping},
-      {"deposit_friction_deg", &s.deposit_friction_deg},
+      {"deposit_friction_deg", &s.deposit_friction_deg}, {"deposit_kv_N_m3", &s.deposit_kv_N_m3},
       {"plate_speed_m_s", &s.plate_speed_m_s},           {"load_damping", &s.load_damping},
       {"f0_Pa_m", &s.crush.f0_Pa_m},                     {"min_fragment_r_eq_m", &s.crush.min_r_eq_m},
       {"rock_kv_N_m3", &s.rock.kv_N_m3},                 {"rock_ks_N_m", &s.rock.ks_N_m},

@@ -28,9 +28,12 @@ struct HummelSettings {
   double settle_kinetic_J = 1e-4;       // a round has settled when the kinetic energy falls below this
   double settle_max_s = 1.5;            // ... or after this long
   double deposit_damping = 0.3;
-  // Friction angle of every contact while the tube is filled (the rocks' and steel's own angles
-  // return for loading): a low value gives a denser pack, as tapping a real sample does.
-  double deposit_friction_deg = 30.96;
+  // While the tube is filled every contact has this friction angle and at most this stiffness (per
+  // material, in series as always); the trimmed pack then settles again with the real materials.
+  // Low friction gives a denser pack, as tapping a real sample does (porosity 0.46 at 10 degrees
+  // against 0.55 at the rocks' 31); the softer contacts allow a 4.5x longer time step.
+  double deposit_friction_deg = 10.0;
+  double deposit_kv_N_m3 = 1e10;
   std::uint64_t seed = 1;               // rock order and rotations
   // Loading.
   double plate_speed_m_s = 0.1;

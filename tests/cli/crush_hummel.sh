@@ -72,9 +72,10 @@ expect_bad "bad.toml:3: hummel.plate_sped: unknown key" hummel --config "$tmp/ba
 expect_bad "do not fit the tube" hummel --shapes "$tmp/big/rocks.shapes.json" --out "$tmp/b2"
 [ ! -e "$tmp/b2/summary.json" ] || fail "output written for rocks that do not fit"
 expect_bad "--peak-force" hummel --peak-force 30kN,abc --out "$tmp/b3"
-# One thin layer of rocks that crumble at once (f0 = 1 Pa m): the plate meets the base first.
-printf '[hummel]\nf0_Pa_m = 1\nmax_fill_rounds = 1\nfill_height_m = 0.02\n' > "$tmp/weak.toml"
-expect_bad "cannot be reached before the plate meets the base" hummel --config "$tmp/weak.toml" --no-vtk --out "$tmp/b5"
+# One thin layer of very soft rocks (k_v 1e6 N/m^3: a whole rock's volume of overlap carries about
+# 10 N): the plate meets the base long before 30 kN.
+printf '[hummel]\nrock_kv_N_m3 = 1e6\nmax_fill_rounds = 1\nfill_height_m = 0.02\n' > "$tmp/soft.toml"
+expect_bad "cannot be reached before the plate meets the base" hummel --config "$tmp/soft.toml" --no-crush --no-vtk --out "$tmp/b5"
 [ ! -e "$tmp/b5/summary.json" ] && [ ! -e "$tmp/b5/report.html" ] || fail "a summary was written for an unreachable peak"
 expect_bad "--criterion" crush-test --criterion nope --out "$tmp/b4"
 echo "crush_hummel: all checks passed"

@@ -56,16 +56,7 @@ EOT
 grep -q '<svg' "$tmp/h/report.html" || fail "report has no plots"
 
 # Bad input: one line, exit 2.
-expect_bad() {  # $1 expected text, then the command's arguments
-  local want=$1; shift
-  set +e
-  msg=$("$ballast" "$@" 2>&1 >/dev/null)
-  code=$?
-  set -e
-  [ $code -eq 2 ] || fail "exit code $code for $*: $msg"
-  [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
-  echo "$msg" | grep -qF -- "$want" || fail "expected '$want' in: $msg"
-}
+source "$(dirname "$0")/lib/expect_bad.sh"
 printf '[hummel]\nplate_speed_m_s = 0.1\nplate_sped = 2\n' > "$tmp/bad.toml"
 expect_bad "bad.toml:3: hummel.plate_sped: unknown key" hummel --config "$tmp/bad.toml" --out "$tmp/b1"
 "$ballast" generate --count 3 --grading 150/200 --out "$tmp/big" >/dev/null

@@ -61,16 +61,7 @@ EOT
 grep -q '<svg' "$tmp/s/report.html" || fail "series report has no plot"
 grep -q 'seed_2/report.html' "$tmp/s/report.html" || fail "series report does not link the runs"
 
-expect_bad() {  # $1 expected text, then the command's arguments
-  local want=$1; shift
-  set +e
-  msg=$("$ballast" "$@" 2>&1 >/dev/null)
-  code=$?
-  set -e
-  [ $code -eq 2 ] || fail "exit code $code for $*: $msg"
-  [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
-  echo "$msg" | grep -qF -- "$want" || fail "expected '$want' in: $msg"
-}
+source "$(dirname "$0")/lib/expect_bad.sh"
 expect_bad "--speed-check compares with the scatter" hummel --speed-check --out "$tmp/b1"
 expect_bad "--seeds: seed 2 is given twice" hummel --seeds 1,2,2 --out "$tmp/b2"
 expect_bad "--seeds: expected" hummel --seeds 1,x --out "$tmp/b3"

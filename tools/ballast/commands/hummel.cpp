@@ -115,7 +115,7 @@ struct Source {
 
 // Fills (or reads) the pack for one seed into DIR and loads it to every peak force.
 sim::HummelRunRecord fill_and_load(const Source& src, sim::HummelSettings s, std::uint64_t seed, const std::string& dir,
-                                   io::ShapeSet* pack_out) {
+                                   bool in_series, io::ShapeSet* pack_out) {
   s.seed = seed;
   nlohmann::json fill;
   io::ShapeSet pack;
@@ -156,7 +156,7 @@ sim::HummelRunRecord fill_and_load(const Source& src, sim::HummelSettings s, std
   }
   for (const auto& r : rec.summary["series"])
     std::printf("%speak %.1f kN: reached %.1f kN, max displacement %.2f mm, permanent %.2f mm, %d breaks (%.1f s)\n",
-                pack_out ? "" : "  ", 1e-3 * r["peak_force_target_N"].get<double>(), 1e-3 * r["peak_force_N"].get<double>(),
+                in_series ? "  " : "", 1e-3 * r["peak_force_target_N"].get<double>(), 1e-3 * r["peak_force_N"].get<double>(),
                 1e3 * r["max_displacement_m"].get<double>(), 1e3 * r["permanent_displacement_m"].get<double>(),
                 r["breaks"].get<int>(), r["wall_s"].get<double>());
   std::fflush(stdout);
@@ -207,7 +207,7 @@ int run(Args& args) {
   }
   try {
     if (seeds.size() == 1) {
-      fill_and_load(src, s, seeds.front(), out, nullptr);
+      fill_and_load(src, s, seeds.front(), out, false, nullptr);
       std::printf("report: %s/report.html\n", out.c_str());
       return 0;
     }
@@ -215,7 +215,7 @@ int run(Args& args) {
     io::ShapeSet first_pack;
     for (std::uint64_t k : seeds) {
       std::printf("seed %llu:\n", static_cast<unsigned long long>(k));
-      runs.push_back(fill_and_load(src, s, k, out + "/seed_" + std::to_string(k), runs.empty() ? &first_pack : nullptr));
+      runs.push_back(fill_and_load(src, s, k, out + "/seed_" + std::to_string(k), true, runs.empty() ? &first_pack : nullptr));
       runs.back().dir = "seed_" + std::to_string(k);
     }
     std::optional<sim::HummelRunRecord> check;

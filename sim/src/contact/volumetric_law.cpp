@@ -16,10 +16,15 @@
 namespace ballast::sim {
 namespace {
 
-// Cross-section estimate of a contact from its crossing loop: 2π sqrt(λ1 λ2) / perimeter, with λ the
-// in-plane second moments of the loop (exact for a circle, +5 % for a square). Used only to bound
+// Cross-section of a contact from its crossing loop, estimated: A = 2π sqrt(λ1 λ2) / perimeter, with
+// λ1 ≤ λ2 the in-plane second moments of the loop (exact for a circle, +5 % for a square). The patch's
+// squared radius of gyration about its weakest in-plane axis is λ2 / (2 perimeter) (exact for a circle
+// and a square: a loop's second moment per length is twice its area's per area). Used only to bound
 // the time step.
-double loop_area(const std::vector<CrossingSegment>& segs) {
+struct PatchEstimate {
+  double area_m2 = 0.0, gyration_m2 = 0.0;
+};
+PatchEstimate loop_patch(const std::vector<CrossingSegment>& segs) {
   double total = 0.0;
   Vec3 first = Vec3::Zero();
   for (const auto& s : segs) {
@@ -27,7 +32,7 @@ double loop_area(const std::vector<CrossingSegment>& segs) {
     total += l;
     first += l * 0.5 * (s.a + s.b);
   }
-  if (!(total > 0.0)) return 0.0;
+  if (!(total > 0.0)) return {};
   const Vec3 c = first / total;
   Mat3 cov = Mat3::Zero();
   for (const auto& s : segs) {
@@ -38,7 +43,7 @@ double loop_area(const std::vector<CrossingSegment>& segs) {
   Eigen::SelfAdjointEigenSolver<Mat3> eig;
   eig.computeDirect(cov, Eigen::EigenvaluesOnly);
   const Vec3 ev = eig.eigenvalues().cwiseMax(0.0);
-  return 2.0 * M_PI * std::sqrt(ev(1) * ev(2)) / total;
+  return {2.0 * M_PI * std::sqrt(ev(1) * ev(2)) / total, 0.5 * ev(2) / total};
 }
 
 Vec3 rotate_from_to(const Vec3& v, const Vec3& from, const Vec3& to) {
@@ -75,6 +80,7 @@ class VolumetricLaw final : public Stage {
     c.volume_m3 = 0.0;
     c.force_on_b.setZero();
     c.area_m2 = 0.0;
+    c.patch_gyration_m2 = 0.0;
     c.sliding = false;
     c.state.shear_N.setZero();
     c.state.normal.setZero();
@@ -139,7 +145,9 @@ class VolumetricLaw final : public Stage {
     c.volume_m3 = ov.volume;
     c.point = p;
     c.force_on_b = fn * n + fs;
-    c.area_m2 = areas ? loop_area(ov.crossings) : 0.0;
+    const PatchEstimate patch = areas ? loop_patch(ov.crossings) : PatchEstimate{};
+    c.area_m2 = patch.area_m2;
+    c.patch_gyration_m2 = patch.gyration_m2;
     return dissipated;
   }
 

@@ -1,10 +1,19 @@
 // "time-step check": the critical step from the stiffness of the current contacts. A contact of
-// cross-section A has the linearised normal stiffness k_v A (dF/dδ = k_v dV/dδ = k_v A) and the
-// shear stiffness k_s; k = k_v A + k_s bounds its stiffness in any direction. For a body,
-// translation: dt_c = 2 sqrt(m / Σk); rotation about its weakest axis: 2 sqrt(I_min / Σ (k_v A |r × n|² + k_s r²)),
-// r the lever of each contact point about the centroid. Leap-frog is unstable above dt_c.
+// cross-section A has the linearised normal stiffness k_n = k_v A (dF/dδ = k_v dV/dδ = k_v A) along
+// its normal n and the shear stiffness k_s in its plane. With the partners held still, body i moves in
+// six degrees of freedom u = (dx, dθ); a contact at lever r = c − x stretches by g·u along a unit
+// direction d, with g = (d, r × d). So the body's stiffness is K = Σ k_n g_n g_nᵀ + k_s Σ_t g_t g_tᵀ,
+// its mass matrix M = diag(m, m, m, I), and its fastest mode has ω² = λ_max(M⁻¹ K): dt_c = 2 / ω
+// (leap-frog is unstable above it). A patch of radius of gyration ρ also resists tilting about its
+// in-plane axes t (the overlap's centroid moves): k_n ρ² along g = (0, t), with ρ² the largest in-plane
+// value (an upper bound). Translation and rotation are coupled. Separate bounds (2 √(m/Σk) and 2 √(I_min / Σ k |r|²)) are not: for a sliver the
+// second pairs the small moment about its long axis with levers that act about the other axes, and
+// gave steps ten times too small after breaks. Both partners moving can raise ω by up to √2: the
+// default dt_safety 0.5 covers that.
 #include <cmath>
 #include <cstdio>
+
+#include <Eigen/Eigenvalues>
 #include <sstream>
 
 #include "ballast/sim/sim_error.h"
@@ -12,6 +21,52 @@
 
 namespace ballast::sim {
 namespace {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+
+// 2 / ω_max of body i against its real contacts (partners held still); infinite without contacts.
+double body_critical_step(const World& w, int i) {
+  const Body& b = w.bodies[i];
+  // Body frame: the mass matrix is diagonal there; D = M^(-1/2).
+  const Mat3 Rt = b.rotation().transpose();
+  Vec6 D;
+  D.head<3>().setConstant(1.0 / std::sqrt(b.mass_kg));
+  for (int k = 0; k < 3; ++k) D[3 + k] = 1.0 / std::sqrt(b.inertia_kg_m2[k]);
+  Mat6 A = Mat6::Zero();  // D K D
+  bool any = false;
+  auto add = [&](double k, const Vec3& r, const Vec3& d) {
+    Vec6 g;
+    g << d, r.cross(d);
+    g = g.cwiseProduct(D);
+    A.selfadjointView<Eigen::Lower>().rankUpdate(g, k);
+  };
+  auto add_tilt = [&](double k, const Vec3& axis) {
+    Vec6 g;
+    g << Vec3::Zero(), axis;
+    g = g.cwiseProduct(D);
+    A.selfadjointView<Eigen::Lower>().rankUpdate(g, k);
+  };
+  for (int ref = w.contact_start[i]; ref < w.contact_start[i + 1]; ++ref) {
+    const Contact& c = w.contacts[w.contact_refs[ref] >> 1];
+    if (!c.real) continue;
+    const PairLaw& law = w.materials.pair(w.bodies[c.a].material, w.bodies[c.b].material);
+    const Vec3 r = Rt * (c.point - b.x), n = Rt * c.state.normal;
+    const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const double kn = law.kv_N_m3 * c.area_m2;
+    add(kn, r, n);
+    add(law.ks_N_m, r, t1);
+    add(law.ks_N_m, r, t2);
+    // Tilting the patch about an in-plane axis: the overlap's centroid moves, torque k_n ρ² per radian.
+    add_tilt(kn * c.patch_gyration_m2, t1);
+    add_tilt(kn * c.patch_gyration_m2, t2);
+    any = true;
+  }
+  if (!any) return std::numeric_limits<double>::infinity();
+  const Eigen::SelfAdjointEigenSolver<Mat6> eig(A, Eigen::EigenvaluesOnly);
+  const double omega2 = eig.eigenvalues()[5];
+  return omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : std::numeric_limits<double>::infinity();
+}
 
 class TimeStepCheck final : public Stage {
  public:
@@ -25,19 +80,7 @@ class TimeStepCheck final : public Stage {
     for (int i = 0; i < n; ++i) {
       const Body& b = w.bodies[i];
       if (!b.dynamic() || static_cast<int>(w.contact_start.size()) != n + 1) continue;
-      double k = 0.0, kr = 0.0;
-      for (int ref = w.contact_start[i]; ref < w.contact_start[i + 1]; ++ref) {
-        const Contact& c = w.contacts[w.contact_refs[ref] >> 1];
-        if (!c.real) continue;
-        const PairLaw& law = w.materials.pair(w.bodies[c.a].material, w.bodies[c.b].material);
-        const double kn = law.kv_N_m3 * c.area_m2;
-        const Vec3 r = c.point - b.x;
-        k += kn + law.ks_N_m;
-        kr += kn * r.cross(c.state.normal).squaredNorm() + law.ks_N_m * r.squaredNorm();
-      }
-      double d = std::numeric_limits<double>::infinity();
-      if (k > 0.0) d = std::min(d, 2.0 * std::sqrt(b.mass_kg / k));
-      if (kr > 0.0) d = std::min(d, 2.0 * std::sqrt(b.inertia_kg_m2.minCoeff() / kr));
+      const double d = body_critical_step(w, i);
       if (d < dt_c) {
         dt_c = d;
         worst = b.id;

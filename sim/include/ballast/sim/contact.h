@@ -26,6 +26,7 @@ struct Contact {
   Vec3 point = Vec3::Zero();     // overlap centroid, where the force acts
   Vec3 force_on_b = Vec3::Zero();  // F_n n + F_s; a receives the opposite
   double area_m2 = 0.0;          // estimated cross-section (only on time-step check steps)
+  double patch_gyration_m2 = 0.0;  // its squared radius of gyration about its weakest in-plane axis (idem)
   bool sliding = false;
 };
 

@@ -70,7 +70,8 @@ class Simulation {
   // A = (4/3) pi r_eq^2 (more than any cross-section of the rock) and the stiffest pair law of its
   // material; with k_s small, twice Yade's estimate sqrt(rho r_eq / k_v). Infinite without bodies.
   double a_priori_dt() const;
-  // Critical step from the current contacts: min over bodies of 2 sqrt(m / sum k), k = k_v A_contact.
+  // Critical step from the current contacts: min over bodies of 2 / ω_max, ω_max the fastest mode of the
+  // body (translation and rotation coupled) on the stiffness of its contacts (see time_step.cpp).
   double contact_dt() const { return contact_dt_s; }
   int real_contacts() const;
   // Messages about adapted/unsafe time steps (one line each), collected for the run's summary.

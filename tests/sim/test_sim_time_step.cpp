@@ -1,0 +1,107 @@
+// The critical time step from the current contacts: it is the stability limit of the leap-frog, for
+// a rod whose fastest mode is a rotation (where bounds that pair the smallest moment of inertia with
+// every lever are many times too small).
+#include <catch2/catch.hpp>
+
+#include "sim_fixtures.h"
+
+using namespace ballast;
+using namespace ballast::sim;
+using namespace ballast::sim::test;
+
+namespace {
+
+// A 60 x 8 x 8 mm rod (long along x) clamped at both ends between fixed blocks, every block pressed
+// 0.1 mm into it, no gravity, no damping; it starts rocking about y. Its fastest mode is that
+// pitching (the end contacts act through 26 mm levers), then the vertical bounce.
+World clamped_rod() {
+  World w;
+  const int rock = w.materials.add(material("rock", 2e10, 2e4, 40.0));  // pair k_v 1e10 N/m^3, k_s 1e4 N/m
+  const double L = 0.06, t = 0.008, s = 0.008, delta = 1e-4;
+  const int rod = add_rock(w, box(L, t, t, Vec3(-0.5 * L, -0.5 * t, -0.5 * t)), rock);
+  for (double x : {-0.5 * L, 0.5 * L - s}) {
+    w.add(make_body(box(s, 0.02, 0.01, Vec3(x, -0.01, -0.5 * t - 0.01 + delta)), rock, BodyKind::fixed, 0.0));
+    w.add(make_body(box(s, 0.02, 0.01, Vec3(x, -0.01, 0.5 * t - delta)), rock, BodyKind::fixed, 0.0));
+  }
+  Body& b = w.bodies[rod];
+  b.w = Vec3(0.0, 30.0, 0.0);  // the ends swing by ±0.034 mm, a third of the overlap
+  b.L = b.rotation() * b.inertia_kg_m2.cwiseProduct(b.rotation().transpose() * b.w);
+  return w;
+}
+
+double kinetic(const World& w) {
+  double e = 0.0;
+  for (const auto& b : w.bodies)
+    if (b.dynamic()) e += 0.5 * b.mass_kg * b.v.squaredNorm() + 0.5 * b.w.dot(b.L);
+  return e;
+}
+
+EngineSettings free_settings(double dt) {
+  EngineSettings s;
+  s.gravity_m_s2.setZero();
+  s.damping = 0.0;
+  s.dt_s = dt;
+  s.on_unstable = UnstablePolicy::warn;  // keep the step we set
+  s.blowup_factor = 1e30;
+  return s;
+}
+
+// The largest kinetic energy over `steps` steps at dt, relative to the start.
+double max_kinetic_growth(double dt, int steps) {
+  Simulation sim(clamped_rod(), free_settings(dt));
+  const double e0 = kinetic(sim.world());
+  double e = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    e = std::max(e, kinetic(sim.world()));
+  }
+  return e / e0;
+}
+
+// The pitching frequency of the rod, rad/s, from the zero crossings of its angular velocity over
+// `steps` steps at dt (far below the critical step).
+double measured_pitch_frequency(double dt, int steps) {
+  Simulation sim(clamped_rod(), free_settings(dt));
+  double prev = sim.world().bodies[0].w.y(), first = -1.0, last = 0.0;
+  int half_periods = 0;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    const double wy = sim.world().bodies[0].w.y();
+    if ((prev > 0.0) != (wy > 0.0)) {
+      if (first < 0.0)
+        first = sim.world().time_s;
+      else
+        ++half_periods, last = sim.world().time_s;
+    }
+    prev = wy;
+  }
+  return half_periods > 0 ? M_PI * half_periods / (last - first) : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("the critical step of a rocking rod is where the leap-frog becomes unstable", "[sim][time-step]") {
+  Simulation probe(clamped_rod(), free_settings(1e-7));
+  probe.step();  // the first step measures the contacts
+  REQUIRE(probe.real_contacts() == 4);
+  const double dt_c = probe.contact_dt();
+  REQUIRE(std::isfinite(dt_c));
+  // Pitching: 4 contacts of k_n = k_v A (A = 64 mm^2) at 26 mm from the centre, I_y = m (L^2 + t^2) / 12;
+  // and the frequency the rod actually rocks at. The estimate may only err on the safe side, by the
+  // area estimate's few percent.
+  const Body& rod = probe.world().bodies[0];
+  const double kn = 1e10 * 64e-6, lever = 0.026, L = 0.06, t = 0.008;
+  const double omega_pitch = std::sqrt(4.0 * kn * lever * lever / (rod.mass_kg * (L * L + t * t) / 12.0));
+  CHECK(dt_c <= 2.0 / omega_pitch);
+  CHECK(dt_c >= 0.9 * 2.0 / omega_pitch);
+  const double omega = measured_pitch_frequency(0.02 * dt_c, 20000);
+  CHECK(omega == Approx(omega_pitch).epsilon(0.03));
+  CHECK(dt_c <= 2.0 / omega);
+  CHECK(dt_c >= 0.9 * 2.0 / omega);
+  // At mid-steps the leap-frog's kinetic energy swings above the true one, by 1 / (1 − (ω dt / 2)²) for
+  // an oscillator: 4/3 at the default dt_safety 0.5. Below the estimate the rocking stays bounded; a
+  // little above it, it grows without bound.
+  CHECK(max_kinetic_growth(0.5 * dt_c, 2000) < 4.0 / 3.0);
+  CHECK(max_kinetic_growth(0.9 * dt_c, 2000) < 6.0);  // 1 / (1 − 0.9²) = 5.3 at ω dt = 1.8
+  CHECK(max_kinetic_growth(1.15 * dt_c, 400) > 30.0);  // until the rod breaks loose
+}

@@ -87,21 +87,40 @@ TEST_CASE("the critical step of a rocking rod is where the leap-frog becomes uns
   const double dt_c = probe.contact_dt();
   REQUIRE(std::isfinite(dt_c));
   // Pitching: 4 contacts of k_n = k_v A (A = 64 mm^2) at 26 mm from the centre, I_y = m (L^2 + t^2) / 12;
-  // and the frequency the rod actually rocks at. The estimate may only err on the safe side, by the
-  // area estimate's few percent.
+  // and the frequency the rod actually rocks at. The estimate may only err on the safe side (the
+  // patches' tilt stiffness adds a little).
   const Body& rod = probe.world().bodies[0];
   const double kn = 1e10 * 64e-6, lever = 0.026, L = 0.06, t = 0.008;
   const double omega_pitch = std::sqrt(4.0 * kn * lever * lever / (rod.mass_kg * (L * L + t * t) / 12.0));
   CHECK(dt_c <= 2.0 / omega_pitch);
-  CHECK(dt_c >= 0.9 * 2.0 / omega_pitch);
+  CHECK(dt_c >= 0.98 * 2.0 / omega_pitch);
   const double omega = measured_pitch_frequency(0.02 * dt_c, 20000);
   CHECK(omega == Approx(omega_pitch).epsilon(0.03));
   CHECK(dt_c <= 2.0 / omega);
-  CHECK(dt_c >= 0.9 * 2.0 / omega);
+  CHECK(dt_c >= 0.98 * 2.0 / omega);
   // At mid-steps the leap-frog's kinetic energy swings above the true one, by 1 / (1 − (ω dt / 2)²) for
   // an oscillator: 4/3 at the default dt_safety 0.5. Below the estimate the rocking stays bounded; a
   // little above it, it grows without bound.
   CHECK(max_kinetic_growth(0.5 * dt_c, 2000) < 4.0 / 3.0);
   CHECK(max_kinetic_growth(0.9 * dt_c, 2000) < 6.0);  // 1 / (1 − 0.9²) = 5.3 at ω dt = 1.8
   CHECK(max_kinetic_growth(1.15 * dt_c, 400) > 30.0);  // until the rod breaks loose
+}
+
+TEST_CASE("an adapted step drops at a stiff contact and grows back when it ends", "[sim][time-step]") {
+  Simulation probe(clamped_rod(), free_settings(1e-7));
+  probe.step();
+  const double dt_c = probe.contact_dt();
+  EngineSettings s = free_settings(1e-4);  // above the clamped rod's critical step, below the a-priori one
+  s.on_unstable = UnstablePolicy::adapt;
+  REQUIRE(s.dt_s > dt_c);
+  Simulation sim(clamped_rod(), s);
+  sim.step();  // the first step checks
+  CHECK(sim.world().dt_s == Approx(s.dt_safety * dt_c).epsilon(1e-9));
+  REQUIRE(sim.notices().size() == 1);
+  CHECK(sim.notices()[0].find("time step reduced") != std::string::npos);
+  for (int k = 1; k < 3 * s.dt_check_every; ++k) sim.step();
+  CHECK(sim.world().dt_s == Approx(s.dt_safety * dt_c).epsilon(1e-9));  // still clamped: it stays
+  sim.world().remove_if([](const Body& b) { return b.kind == BodyKind::fixed; });
+  for (int k = 0; k < s.dt_check_every + 1; ++k) sim.step();
+  CHECK(sim.world().dt_s == s.dt_s);  // free: back to the step that was set, never above it
 }

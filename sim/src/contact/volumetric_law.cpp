@@ -16,34 +16,35 @@
 namespace ballast::sim {
 namespace {
 
-// Cross-section of a contact from its crossing loop, estimated: A = 2π sqrt(λ1 λ2) / perimeter, with
-// λ1 ≤ λ2 the in-plane second moments of the loop (exact for a circle, +5 % for a square). The patch's
-// squared radius of gyration about its weakest in-plane axis is λ2 / (2 perimeter) (exact for a circle
-// and a square: a loop's second moment per length is twice its area's per area). Used only to bound
-// the time step.
-struct PatchEstimate {
-  double area_m2 = 0.0, gyration_m2 = 0.0;
-};
-PatchEstimate loop_patch(const std::vector<CrossingSegment>& segs) {
+// The crossing loop projected on the plane normal to n, as a fan of triangles from its length-weighted
+// mean point (each segment's triangle counted unsigned, since segments come oriented arbitrarily).
+ContactPatch loop_patch(const std::vector<CrossingSegment>& segs, const Vec3& n) {
   double total = 0.0;
-  Vec3 first = Vec3::Zero();
+  Vec3 mean = Vec3::Zero();
   for (const auto& s : segs) {
     const double l = (s.b - s.a).norm();
     total += l;
-    first += l * 0.5 * (s.a + s.b);
+    mean += l * 0.5 * (s.a + s.b);
   }
-  if (!(total > 0.0)) return {};
-  const Vec3 c = first / total;
-  Mat3 cov = Mat3::Zero();
+  ContactPatch patch;
+  if (!(total > 0.0)) return patch;
+  mean /= total;
+  const Mat3 P = Mat3::Identity() - n * n.transpose();
+  double area = 0.0;
+  Vec3 first = Vec3::Zero();
+  Mat3 second = Mat3::Zero();
   for (const auto& s : segs) {
-    const double l = (s.b - s.a).norm();
-    const Vec3 p = s.a - c, q = s.b - c;
-    cov += l * ((p * p.transpose() + q * q.transpose()) / 3.0 + (p * q.transpose() + q * p.transpose()) / 6.0);
+    const Vec3 p = P * (s.a - mean), q = P * (s.b - mean);
+    const double t = 0.5 * std::abs(p.cross(q).dot(n));
+    area += t;
+    first += t / 3.0 * (p + q);
+    second += t / 6.0 * (p * p.transpose() + q * q.transpose() + 0.5 * (p * q.transpose() + q * p.transpose()));
   }
-  Eigen::SelfAdjointEigenSolver<Mat3> eig;
-  eig.computeDirect(cov, Eigen::EigenvaluesOnly);
-  const Vec3 ev = eig.eigenvalues().cwiseMax(0.0);
-  return {2.0 * M_PI * std::sqrt(ev(1) * ev(2)) / total, 0.5 * ev(2) / total};
+  if (!(area > 0.0)) return patch;
+  const Vec3 c = first / area;
+  patch.area_m2 = area;
+  patch.second_moment_m2 = second / area - c * c.transpose();
+  return patch;
 }
 
 Vec3 rotate_from_to(const Vec3& v, const Vec3& from, const Vec3& to) {
@@ -64,10 +65,11 @@ class VolumetricLaw final : public Stage {
     const int nc = static_cast<int>(w.contacts.size());
     const bool ordered = static_cast<int>(w.contact_order.size()) == nc;
     friction_.assign(nc, 0.0);
+    if (areas) w.contact_patches.assign(nc, ContactPatch{});
 #pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
     for (int k = 0; k < nc; ++k) {
       const int c = ordered ? w.contact_order[k] : k;
-      friction_[c] = update(w, w.contacts[c], dt, areas);
+      friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr);
     }
     double dissipated = 0.0;
     for (double f : friction_) dissipated += f;  // fixed order
@@ -79,8 +81,6 @@ class VolumetricLaw final : public Stage {
     c.real = false;
     c.volume_m3 = 0.0;
     c.force_on_b.setZero();
-    c.area_m2 = 0.0;
-    c.patch_gyration_m2 = 0.0;
     c.sliding = false;
     c.state.shear_N.setZero();
     c.state.normal.setZero();
@@ -89,7 +89,7 @@ class VolumetricLaw final : public Stage {
   }
 
   // Returns the energy dissipated by sliding in this step (J).
-  static double update(World& w, Contact& c, double dt, bool areas) {
+  static double update(World& w, Contact& c, double dt, ContactPatch* patch) {
     const Body &A = w.bodies[c.a], &B = w.bodies[c.b];
     const Placement &PA = w.placements[c.a], &PB = w.placements[c.b];
     if (!PA.bounds.overlaps(PB.bounds)) {
@@ -145,9 +145,7 @@ class VolumetricLaw final : public Stage {
     c.volume_m3 = ov.volume;
     c.point = p;
     c.force_on_b = fn * n + fs;
-    const PatchEstimate patch = areas ? loop_patch(ov.crossings) : PatchEstimate{};
-    c.area_m2 = patch.area_m2;
-    c.patch_gyration_m2 = patch.gyration_m2;
+    if (patch) *patch = loop_patch(ov.crossings, n);
     return dissipated;
   }
 

@@ -16,6 +16,8 @@ Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(
   if (!(settings_.verlet_margin_rel > 0.0 && settings_.verlet_margin_rel <= 2.0))
     throw SimError("verlet_margin: expected a fraction of the smallest r_eq in (0, 2]");
   if (settings_.dt_check_every < 1) throw SimError("dt_check_every: expected a positive number of steps");
+  if (!(settings_.dt_grow_margin >= 1.0))
+    throw SimError("dt_grow_margin: expected a factor of at least 1 (how far the safe step must exceed the step to grow)");
   if (!settings_.gravity_m_s2.allFinite()) throw SimError("gravity: expected three finite numbers in m/s^2");
   stages_.push_back(make_reset_forces());
   stages_.push_back(make_broad_phase());
@@ -72,8 +74,8 @@ void Simulation::step() {
   if (world_.topology_version != dt_checked_version_) {
     dt_checked_version_ = world_.topology_version;
     const double crit = a_priori_dt();
-    if (settings_.dt_s <= 0.0 && std::isfinite(crit) && world_.dt_s > settings_.dt_safety * crit)
-      world_.dt_s = settings_.dt_safety * crit;
+    dt_ceiling_s = settings_.dt_s > 0.0 ? settings_.dt_s : std::isfinite(crit) ? settings_.dt_safety * crit : 1e-4;
+    if (settings_.dt_s <= 0.0 && world_.dt_s > dt_ceiling_s) world_.dt_s = dt_ceiling_s;
     // The ledger sees added bodies where they were put, so that the potential energy they release
     // falling counts as available to the blow-up guard from their first step.
     update_energy();

@@ -4,9 +4,9 @@
 // six degrees of freedom u = (dx, dθ); a contact at lever r = c − x stretches by g·u along a unit
 // direction d, with g = (d, r × d). So the body's stiffness is K = Σ k_n g_n g_nᵀ + k_s Σ_t g_t g_tᵀ,
 // its mass matrix M = diag(m, m, m, I), and its fastest mode has ω² = λ_max(M⁻¹ K): dt_c = 2 / ω
-// (leap-frog is unstable above it). A patch of radius of gyration ρ also resists tilting about its
-// in-plane axes t (the overlap's centroid moves): k_n ρ² along g = (0, t), with ρ² the largest in-plane
-// value (an upper bound). Translation and rotation are coupled. Separate bounds (2 √(m/Σk) and 2 √(I_min / Σ k |r|²)) are not: for a sliver the
+// (leap-frog is unstable above it). A patch also resists tilting (the overlap's centroid moves): a tilt
+// θ deepens it by θ·(ρ × n) at in-plane offset ρ, so the torque stiffness is k_n [n]× S [n]×ᵀ with S
+// the patch's second moment per area (contact.h). Translation and rotation are coupled. Separate bounds (2 √(m/Σk) and 2 √(I_min / Σ k |r|²)) are not: for a sliver the
 // second pairs the small moment about its long axis with levers that act about the other axes, and
 // gave steps ten times too small after breaks. Both partners moving can raise ω by up to √2: the
 // default dt_safety 0.5 covers that.
@@ -21,6 +21,12 @@
 
 namespace ballast::sim {
 namespace {
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
@@ -41,25 +47,23 @@ double body_critical_step(const World& w, int i) {
     g = g.cwiseProduct(D);
     A.selfadjointView<Eigen::Lower>().rankUpdate(g, k);
   };
-  auto add_tilt = [&](double k, const Vec3& axis) {
-    Vec6 g;
-    g << Vec3::Zero(), axis;
-    g = g.cwiseProduct(D);
-    A.selfadjointView<Eigen::Lower>().rankUpdate(g, k);
-  };
+
   for (int ref = w.contact_start[i]; ref < w.contact_start[i + 1]; ++ref) {
     const Contact& c = w.contacts[w.contact_refs[ref] >> 1];
     if (!c.real) continue;
+    const ContactPatch& patch = w.contact_patches[w.contact_refs[ref] >> 1];
     const PairLaw& law = w.materials.pair(w.bodies[c.a].material, w.bodies[c.b].material);
     const Vec3 r = Rt * (c.point - b.x), n = Rt * c.state.normal;
     const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    const double kn = law.kv_N_m3 * c.area_m2;
+    const double kn = law.kv_N_m3 * patch.area_m2;
     add(kn, r, n);
     add(law.ks_N_m, r, t1);
     add(law.ks_N_m, r, t2);
-    // Tilting the patch about an in-plane axis: the overlap's centroid moves, torque k_n ρ² per radian.
-    add_tilt(kn * c.patch_gyration_m2, t1);
-    add_tilt(kn * c.patch_gyration_m2, t2);
+    // Tilting the patch by θ deepens it by θ·(ρ × n) at ρ: torque stiffness k_n [n]× S [n]×ᵀ.
+    const Mat3 N = skew(n), S = Rt * patch.second_moment_m2 * Rt.transpose();
+    const Mat3 Kt = kn * N * S * N.transpose();
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q <= p; ++q) A(3 + p, 3 + q) += D[3 + p] * D[3 + q] * Kt(p, q);
     any = true;
   }
   if (!any) return std::numeric_limits<double>::infinity();
@@ -77,9 +81,11 @@ class TimeStepCheck final : public Stage {
     double dt_c = std::numeric_limits<double>::infinity();
     std::int64_t worst = -1;
     const int n = static_cast<int>(w.bodies.size());
+    // Bodies added or replaced since the contact law ran (a break this step): measure next step.
+    if (static_cast<int>(w.contact_start.size()) != n + 1 || w.contact_patches.size() != w.contacts.size()) return;
     for (int i = 0; i < n; ++i) {
       const Body& b = w.bodies[i];
-      if (!b.dynamic() || static_cast<int>(w.contact_start.size()) != n + 1) continue;
+      if (!b.dynamic()) continue;
       const double d = body_critical_step(w, i);
       if (d < dt_c) {
         dt_c = d;
@@ -88,7 +94,13 @@ class TimeStepCheck final : public Stage {
     }
     sim.contact_dt_s = dt_c;
     const double safety = sim.settings().dt_safety;
-    if (!(w.dt_s > dt_c)) return;
+    if (!(w.dt_s > dt_c)) {
+      // Grow an adapted step back once the stiff contacts are gone (never above the ceiling).
+      const double grown = std::min(safety * dt_c, sim.dt_ceiling_s);
+      if (sim.settings().on_unstable == UnstablePolicy::adapt && grown > sim.settings().dt_grow_margin * w.dt_s)
+        w.dt_s = grown;
+      return;
+    }
     std::ostringstream msg;
     msg.precision(3);
     msg << "step " << w.step << ": time step " << w.dt_s << " s exceeds the critical step " << dt_c

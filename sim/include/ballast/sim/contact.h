@@ -25,9 +25,16 @@ struct Contact {
   double volume_m3 = 0.0;
   Vec3 point = Vec3::Zero();     // overlap centroid, where the force acts
   Vec3 force_on_b = Vec3::Zero();  // F_n n + F_s; a receives the opposite
-  double area_m2 = 0.0;          // estimated cross-section (only on time-step check steps)
-  double patch_gyration_m2 = 0.0;  // its squared radius of gyration about its weakest in-plane axis (idem)
   bool sliding = false;
+};
+
+// The contact's patch, measured on time-step check steps only (for the critical step): the crossing
+// loop projected on the contact plane, its area and its second moment about its centroid per unit
+// area, S = (1/A) ∫ ρ ρᵀ dA (world frame, m²). Exact for a planar loop that is star-shaped about its
+// mean point (convex bodies' crossing loops are).
+struct ContactPatch {
+  double area_m2 = 0.0;
+  Mat3 second_moment_m2 = Mat3::Zero();
 };
 
 inline std::uint64_t pair_key(std::int64_t id_a, std::int64_t id_b) {

@@ -27,7 +27,11 @@ struct EngineSettings {
   double dt_s = 0.0;               // 0: dt_safety x the a-priori critical step
   double dt_safety = 0.5;          // fraction of a critical step used when the step is chosen or adapted
   int dt_check_every = 50;         // steps between critical-step checks on the current contacts
+  // adapt: above the contacts' critical step, the step drops to dt_safety x that step; it grows back
+  // (up to the ceiling, see Simulation::dt_ceiling_s) when dt_safety x the critical step exceeds it
+  // by dt_grow_margin, e.g. once a squeezed fragment is released.
   UnstablePolicy on_unstable = UnstablePolicy::adapt;
+  double dt_grow_margin = 1.25;
   double verlet_margin_rel = 0.1;  // Verlet margin as a fraction of the smallest dynamic r_eq
   double blowup_factor = 100.0;    // stop when kinetic energy exceeds this x (initial energy + work in + 1 J·scale)
   int threads = 0;                 // 0: OpenMP default
@@ -85,6 +89,9 @@ class Simulation {
 
   // Shared between the stages of a step:
   double contact_dt_s = std::numeric_limits<double>::infinity();  // last critical-step estimate
+  // The largest step an adapted step may grow back to: the set dt_s, or dt_safety x the a-priori
+  // critical step of the current bodies (recomputed whenever bodies change).
+  double dt_ceiling_s = std::numeric_limits<double>::infinity();
   bool estimate_areas = false;  // the contact law estimates contact areas this step (check steps)
 
  private:

@@ -44,6 +44,8 @@ class World {
   // The order in which the contact law visits the contacts (by grid cell, for cache locality; no
   // result depends on it). Rebuilt with the contact list.
   std::vector<int> contact_order;
+  // Per contact (same index), written by the contact law on time-step check steps only.
+  std::vector<ContactPatch> contact_patches;
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;

@@ -58,6 +58,11 @@ for sub in ("seed_1", "seed_2"):
 m = sum(dm) / 2
 assert abs(p["breaks"]["mean"] - m) < 1e-12 and abs(p["breaks"]["sd"] - abs(dm[0] - dm[1]) / math.sqrt(2)) < 1e-12
 EOT
+# The saved pack repeats its run bit for bit when loaded again.
+"$ballast" hummel --config "$tmp/small.toml" --pack "$tmp/s/seed_2/pack.shapes.json" --peak-force 10kN --no-vtk \
+  --out "$tmp/again" > /dev/null
+cmp -s "$tmp/again/peak_10kN/force_displacement.csv" "$tmp/s/seed_2/peak_10kN/force_displacement.csv" ||
+  fail "loading the saved pack again gives another curve"
 grep -q '<svg' "$tmp/s/report.html" || fail "series report has no plot"
 grep -q 'seed_2/report.html' "$tmp/s/report.html" || fail "series report does not link the runs"
 

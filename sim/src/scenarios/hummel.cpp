@@ -377,7 +377,8 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
                   {"wall_s", seconds_since(t0)},
                   {"pack_files", {"pack.shapes.json", "pack.txt"}}};
   }
-  return pack;
+  // The pack as the file holds it, so that loading it again (--pack) repeats these runs bit for bit.
+  return io::read_shape_set(dir + "/pack.shapes.json");
 }
 
 nlohmann::json load_hummel(const io::ShapeSet& pack, const HummelSettings& s, const std::string& dir,

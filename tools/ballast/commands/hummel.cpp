@@ -267,7 +267,7 @@ const Command kHummel{
     "  --count N           rocks generated when no --shapes is given (150)\n"
     "  --pack PACK         load an already filled pack (DIR/pack.shapes.json of an earlier run)\n"
     "  --peak-force LIST   peak forces, e.g. 30kN,60kN (30kN, the Yade peer script's Fmax)\n"
-    "  --speed V           plate speed, m/s (0.1)\n"
+    "  --speed V           plate speed, m/s (0.2)\n"
     "  --seed S            rocks generated, their order and rotations (1)\n"
     "  --seeds LIST        a series over packing seeds, e.g. 1,2,3: one pack per seed in DIR/seed_<S>/,\n"
     "                      and DIR/report.html and DIR/summary.json with the spread between seeds\n"

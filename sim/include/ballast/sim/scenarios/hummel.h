@@ -37,7 +37,7 @@ struct HummelSettings {
   double deposit_kv_N_m3 = 1e10;
   std::uint64_t seed = 1;               // rock order and rotations
   // Loading.
-  double plate_speed_m_s = 0.1;
+  double plate_speed_m_s = 0.2;
   double load_damping = 0.8;
   std::vector<double> peak_forces_N = {30e3};  // the peer script's Fmax
   bool crushing = true;

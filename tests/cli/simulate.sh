@@ -117,6 +117,8 @@ write_scene "$tmp/b3.toml" ""; sed -i '0,/ks = 2e5/s//ks = 2e5\nfriction_deg = 9
 expect_bad "$tmp/b3.toml" "friction_deg: expected a friction angle from 0 to below 90"
 write_scene "$tmp/b4.toml" "dt = 0.01"
 expect_bad "$tmp/b4.toml" "above the a-priori critical time step"
+write_scene "$tmp/b8.toml" "dt_grow_margin = 0.5"
+expect_bad "$tmp/b8.toml" "b8.toml:4: engine.dt_grow_margin: expected a factor of at least 1"
 write_scene "$tmp/b5.toml" ""; sed -i 's/lattice_spacing = 0.016/lattice_spacing = 0.004/' "$tmp/b5.toml"
 expect_bad "$tmp/b5.toml" "overlap by more than 1 % of the smaller volume"
 write_scene "$tmp/b6.toml" ""; sed -i 's|rocks/rocks.shapes.json|rocks/none.shapes.json|' "$tmp/b6.toml"

@@ -136,7 +136,16 @@ class VolumetricLaw final : public Stage {
       if (law.ks_N_m > 0.0) dissipated = (f - fmax) * fmax / law.ks_N_m;
       fs *= f > 0.0 ? fmax / f : 0.0;
     }
-    s.normal_energy_J += 0.5 * (s.normal_force_N + fn) * approach;
+    // A contact found already overlapping (bodies placed or broken into each other, or a step's first
+    // penetration) starts with the work of pressing its patch A in to the volume V: k_v V² / (2 A).
+    const bool fresh = !(s.normal.squaredNorm() > 0.0);
+    ContactPatch measured;
+    if (fresh || patch) measured = loop_patch(ov.crossings, n);
+    if (patch) *patch = measured;
+    if (fresh)
+      s.normal_energy_J = measured.area_m2 > 0.0 ? 0.5 * fn * ov.volume / measured.area_m2 : 0.0;
+    else
+      s.normal_energy_J += 0.5 * (s.normal_force_N + fn) * approach;
     s.normal_force_N = fn;
     s.shear_N = fs;
     s.normal = n;
@@ -145,7 +154,6 @@ class VolumetricLaw final : public Stage {
     c.volume_m3 = ov.volume;
     c.point = p;
     c.force_on_b = fn * n + fs;
-    if (patch) *patch = loop_patch(ov.crossings, n);
     return dissipated;
   }
 

@@ -219,6 +219,8 @@ Scene read_scene(const std::string& path) {
     s.dt_check_every = static_cast<int>(t.integer("dt_check_every", s.dt_check_every, e, 1));
     const std::string pol = t.text("on_unstable", "adapt", e, {"adapt", "warn", "stop"});
     s.on_unstable = pol == "warn" ? UnstablePolicy::warn : pol == "stop" ? UnstablePolicy::stop : UnstablePolicy::adapt;
+    s.dt_grow_margin = t.number("dt_grow_margin", s.dt_grow_margin, e);
+    if (!(s.dt_grow_margin >= 1.0)) t.fail(t.node("dt_grow_margin"), "dt_grow_margin", "expected a factor of at least 1");
     s.verlet_margin_rel = t.number("verlet_margin", s.verlet_margin_rel, e);
     if (!(s.verlet_margin_rel > 0.0 && s.verlet_margin_rel <= 2.0))
       t.fail(t.node("verlet_margin"), "verlet_margin", "expected a fraction of the smallest r_eq in (0, 2]");

@@ -192,7 +192,8 @@ nlohmann::json run_scene(Scene sc, const RunOptions& opt) {
       {"contact_law", "F_n = k_v V_overlap at the overlap centroid, normal fitted to the surface crossing (facet: its plane); "
                       "incremental shear k_s, Coulomb cap F_n tan(phi); pair stiffnesses in series unless a [[pair]] is given"},
       {"damping", "Cundall non-viscous: each force/torque component scaled by (1 - damping sign(F v))"},
-      {"time_step", "leap-frog; checked every dt_check_every steps against 2 sqrt(m / sum(k_v A + k_s))"},
+      {"time_step", "leap-frog; checked every dt_check_every steps against each body's critical step 2 / omega_max "
+                    "(its 6-DOF modes on the stiffness k_v A, k_s and patch tilt of its contacts)"},
       {"threads", "results are identical for any thread count (fixed summation order)"}};
   const std::int64_t step0 = sim.world().step;
   const double dt0 = sim.world().dt_s;

@@ -246,6 +246,12 @@ nlohmann::json to_json(const HummelSettings& s) {
             {"min_fragment_r_eq_m", s.crush.min_r_eq_m}}},
           {"materials", {{"rock", mat(s.rock)}, {"steel", mat(s.steel)}, {"pair_rule", "series (Yade)"}}},
           {"dt_safety", s.dt_safety},
+          {"time_step",
+           {{"policy", "adapt: dt_safety x the smallest critical step of the bodies on their current contacts, checked every "
+                       "dt_check_every steps and after every break; it grows back when that exceeds it by dt_grow_margin, "
+                       "never above dt_safety x the a-priori step"},
+            {"dt_check_every", EngineSettings{}.dt_check_every},
+            {"dt_grow_margin", EngineSettings{}.dt_grow_margin}}},
           {"sieve_size", "intermediate side of the minimal-width box (as the generator)"},
           {"sieve_series_mm", kSieves_mm}};
 }
@@ -334,11 +340,9 @@ io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humme
   const Device dev_real = add_device(real, s);
   for (const Body& b : sim.world().bodies)
     if (b.dynamic()) real.add(make_body(world_polyhedron(b), dev_real.rock, BodyKind::dynamic, s.rock.density_kg_m3));
-  // The stiffer contacts start with the filling's overlaps, whose (now larger) elastic energy the
-  // ledger never saw put in: the blow-up guard, which compares kinetic energy with the ledger, is off
-  // for this settle; the time-step check and the non-finite guard stay on.
-  EngineSettings resettle = engine(s, s.deposit_damping);
-  resettle.blowup_factor = 1e30;
+  // Its contacts start with the filling's overlaps; the ledger counts their elastic energy (k_v V² / 2A)
+  // from the first step, so the blow-up guard stays on.
+  const EngineSettings resettle = engine(s, s.deposit_damping);
   Simulation final_sim(std::move(real), resettle);
   steps += settle(final_sim, s, 0.05);
   io::ShapeSet pack;

@@ -124,3 +124,26 @@ TEST_CASE("an adapted step drops at a stiff contact and grows back when it ends"
   for (int k = 0; k < s.dt_check_every + 1; ++k) sim.step();
   CHECK(sim.world().dt_s == s.dt_s);  // free: back to the step that was set, never above it
 }
+
+TEST_CASE("the contact patch of two cubes face to face is their shared square, area and second moment",
+          "[sim][time-step]") {
+  World w;
+  w.materials.add(material("rock", 2e9, 1e5, 30.0));
+  const double a = 0.02, b = 0.012, delta = 1e-5;
+  add_rock(w, cube(a));
+  add_rock(w, cube(b, Vec3(a - delta, 0.003, 0.005)));  // a 12 mm face inside a 20 mm one
+  EngineSettings s;
+  s.gravity_m_s2.setZero();
+  Simulation sim(std::move(w), s);
+  sim.step();  // a check step: the law measures the patches
+  REQUIRE(sim.real_contacts() == 1);
+  REQUIRE(sim.world().contact_patches.size() == sim.world().contacts.size());
+  const ContactPatch& p = sim.world().contact_patches.front();
+  CHECK(p.area_m2 == Approx(b * b).epsilon(1e-9));
+  // A square of side b: b²/12 about both in-plane axes, nothing along the normal x.
+  const Mat3 S = p.second_moment_m2;
+  CHECK(S(1, 1) == Approx(b * b / 12.0).epsilon(1e-9));
+  CHECK(S(2, 2) == Approx(b * b / 12.0).epsilon(1e-9));
+  CHECK(std::abs(S(0, 0)) < 1e-12 * b * b);
+  CHECK(std::abs(S(1, 2)) < 1e-12 * b * b);
+}

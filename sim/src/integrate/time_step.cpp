@@ -2,18 +2,18 @@
 // cross-section A has the linearised normal stiffness k_n = k_v A (dF/dδ = k_v dV/dδ = k_v A) along
 // its normal n and the shear stiffness k_s in its plane. With the partners held still, body i moves in
 // six degrees of freedom u = (dx, dθ); a contact at lever r = c − x stretches by g·u along a unit
-// direction d, with g = (d, r × d). So the body's stiffness is K = Σ k_n g_n g_nᵀ + k_s Σ_t g_t g_tᵀ,
-// its mass matrix M = diag(m, m, m, I), and its fastest mode has ω² = λ_max(M⁻¹ K): dt_c = 2 / ω
-// (leap-frog is unstable above it). A patch also resists tilting (the overlap's centroid moves): a tilt
-// θ deepens it by θ·(ρ × n) at in-plane offset ρ, so the torque stiffness is k_n [n]× S [n]×ᵀ with S
-// the patch's second moment per area (contact.h). Translation and rotation are coupled. Separate bounds (2 √(m/Σk) and 2 √(I_min / Σ k |r|²)) are not: for a sliver the
-// second pairs the small moment about its long axis with levers that act about the other axes, and
-// gave steps ten times too small after breaks. Both partners moving can raise ω by up to √2: the
-// default dt_safety 0.5 covers that.
+// direction d, with g = (d, r × d). A patch also resists tilting (the overlap's centroid moves): a
+// tilt θ deepens it by θ·(ρ × n) at in-plane offset ρ, so its torque stiffness is k_n [n]× S [n]×ᵀ,
+// S the patch's second moment per area (contact.h). So the body's stiffness is
+// K = Σ k_n g_n g_nᵀ + k_s Σ_t g_t g_tᵀ + the tilt terms, its mass matrix M = diag(m, m, m, I), and its
+// fastest mode has ω² = λ_max(M⁻¹ K), translation and rotation coupled: dt_c = 2 / ω (leap-frog is
+// unstable above it). Separate bounds for translation (2 √(m/Σk)) and rotation (2 √(I_min / Σ k |r|²))
+// are not exact: for a sliver the second pairs the small moment about its long axis with levers that
+// act about the other axes, and gave steps five to ten times too small after breaks. Both partners
+// moving can raise ω by up to √2: the default dt_safety 0.5 covers that.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
-
-#include <Eigen/Eigenvalues>
 #include <sstream>
 
 #include "ballast/sim/sim_error.h"
@@ -47,7 +47,6 @@ double body_critical_step(const World& w, int i) {
     g = g.cwiseProduct(D);
     A.selfadjointView<Eigen::Lower>().rankUpdate(g, k);
   };
-
   for (int ref = w.contact_start[i]; ref < w.contact_start[i + 1]; ++ref) {
     const Contact& c = w.contacts[w.contact_refs[ref] >> 1];
     if (!c.real) continue;

@@ -247,9 +247,10 @@ nlohmann::json to_json(const HummelSettings& s) {
           {"materials", {{"rock", mat(s.rock)}, {"steel", mat(s.steel)}, {"pair_rule", "series (Yade)"}}},
           {"dt_safety", s.dt_safety},
           {"time_step",
-           {{"policy", "adapt: dt_safety x the smallest critical step of the bodies on their current contacts, checked every "
-                       "dt_check_every steps and after every break; it grows back when that exceeds it by dt_grow_margin, "
-                       "never above dt_safety x the a-priori step"},
+           {{"policy", "adapt: when the step exceeds the smallest critical step of the bodies on their current contacts "
+                       "(checked every dt_check_every steps and after every break) it drops to dt_safety x that step; it grows "
+                       "back when dt_safety x the critical step exceeds it by dt_grow_margin, never above dt_safety x the "
+                       "a-priori step"},
             {"dt_check_every", EngineSettings{}.dt_check_every},
             {"dt_grow_margin", EngineSettings{}.dt_grow_margin}}},
           {"sieve_size", "intermediate side of the minimal-width box (as the generator)"},

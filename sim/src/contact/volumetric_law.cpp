@@ -47,11 +47,13 @@ ContactPatch loop_patch(const std::vector<CrossingSegment>& segs, const Vec3& n)
   return patch;
 }
 
+// The rotation taking the unit vector `from` to the unit vector `to`, applied to v (Rodrigues with
+// a = from × to, c = from · to: R v = c v + a × v + a (a · v) / (1 + c); no trigonometry).
 Vec3 rotate_from_to(const Vec3& v, const Vec3& from, const Vec3& to) {
   const Vec3 axis = from.cross(to);
   const double s = axis.norm(), c = from.dot(to);
-  if (s < 1e-15) return c > 0 ? v : -v;
-  return Eigen::AngleAxisd(std::atan2(s, c), axis / s) * v;
+  if (s < 1e-15 || 1.0 + c < 1e-12) return c > 0 ? v : -v;
+  return c * v + axis.cross(v) + axis * (axis.dot(v) / (1.0 + c));
 }
 
 class VolumetricLaw final : public Stage {

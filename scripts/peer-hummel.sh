@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Hummel test side by side with Yade 2023.02a on the same pack and parameters, on one plot.
-# Needs Yade, installed by hand (`apt-get install yade`); never part of CI. Takes about an hour
-# (Yade runs at about ten steps per second here).
+# Needs Yade, installed by hand (`apt-get install yade`); never part of CI. Takes about 80 min of
+# CPU (Yade: 42 500 steps at about nine per second here; our side about 40 s).
 #   bash scripts/peer-hummel.sh OUTDIR [YADE_RESULT_DIR]
 # Loads ../shared/peers/pack_hummel_yade.txt (88 rocks Yade deposited) in Yade with
 # `yade_hummel.py load` and with `ballast hummel --config sim/scenes/yade-peer-hummel.toml` (the

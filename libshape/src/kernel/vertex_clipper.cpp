@@ -15,6 +15,14 @@ inline void fit(V& v, size_t n) {
   if (v.size() < n) v.resize(std::max(n, 2 * v.size()));
 }
 
+#ifdef __SSE2__
+// Folds the two lanes of running minima and maxima into low and high.
+inline void fold_min_max(__m128d lo2, __m128d hi2, double& low, double& high) {
+  low = std::min(_mm_cvtsd_f64(lo2), _mm_cvtsd_f64(_mm_unpackhi_pd(lo2, lo2)));
+  high = std::max(_mm_cvtsd_f64(hi2), _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2)));
+}
+#endif
+
 // Where vertex v is in the loop face_indices[begin, end) (it is there). Faces of up to 8 vertices
 // (nearly all of a rock's) are searched in one 8-wide comparison, without a branch per vertex.
 inline int position_in_loop(const int* loop, int nl, int begin, int end, int v) {
@@ -96,8 +104,7 @@ int VertexClipper::classify(const Vec3* points, int n, const Vec3& normal, doubl
       lo2 = _mm_min_pd(s, lo2);
       hi2 = _mm_max_pd(s, hi2);
     }
-    low = std::min(_mm_cvtsd_f64(lo2), _mm_cvtsd_f64(_mm_unpackhi_pd(lo2, lo2)));
-    high = std::max(_mm_cvtsd_f64(hi2), _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2)));
+    fold_min_max(lo2, hi2, low, high);
   }
 #endif
   for (; i < n; ++i) {
@@ -365,8 +372,7 @@ bool VertexClipper::clip(const Vec3& n, double d, int label, double eps) {
       lo2 = _mm_min_pd(s, lo2);
       hi2 = _mm_max_pd(s, hi2);
     }
-    low = std::min(_mm_cvtsd_f64(lo2), _mm_cvtsd_f64(_mm_unpackhi_pd(lo2, lo2)));
-    high = std::max(_mm_cvtsd_f64(hi2), _mm_cvtsd_f64(_mm_unpackhi_pd(hi2, hi2)));
+    fold_min_max(lo2, hi2, low, high);
   }
 #endif
   for (; k < nl; ++k) {

@@ -99,30 +99,25 @@ cmp -s "$tmp/run/checkpoint.bin" "$tmp/rest/checkpoint.bin" || fail "restart dif
 cmp -s "$tmp/run/checkpoint.bin" "$tmp/two/checkpoint.bin" || fail "two threads differ from one"
 
 # Bad scenes: one line naming the file, line and key; exit code 2; no output directory written.
-expect_bad() {  # $1 scene, $2 expected text
-  set +e
-  msg=$("$ballast" simulate "$1" --out "$tmp/bad" 2>&1 >/dev/null)
-  code=$?
-  set -e
-  [ $code -eq 2 ] || fail "exit code $code for $1: $msg"
-  [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
-  echo "$msg" | grep -qF -- "$2" || fail "expected '$2' in: $msg"
+source "$(dirname "$0")/lib/expect_bad.sh"
+expect_bad_scene() {  # $1 scene, $2 expected text
+  expect_bad "$2" simulate "$1" --out "$tmp/bad"
   [ ! -e "$tmp/bad/summary.json" ] || fail "output written for a bad scene"
 }
 write_scene "$tmp/b1.toml" "dampingg = 0.3"
-expect_bad "$tmp/b1.toml" "b1.toml:4: engine.dampingg: unknown key"
+expect_bad_scene "$tmp/b1.toml" "b1.toml:4: engine.dampingg: unknown key"
 write_scene "$tmp/b2.toml" ""; sed -i '0,/kv = 2e9/s//kv = -2e9/' "$tmp/b2.toml"
-expect_bad "$tmp/b2.toml" "kv: expected a positive normal volumetric stiffness"
+expect_bad_scene "$tmp/b2.toml" "kv: expected a positive normal volumetric stiffness"
 write_scene "$tmp/b3.toml" ""; sed -i '0,/ks = 2e5/s//ks = 2e5\nfriction_deg = 95/' "$tmp/b3.toml"
-expect_bad "$tmp/b3.toml" "friction_deg: expected a friction angle from 0 to below 90"
+expect_bad_scene "$tmp/b3.toml" "friction_deg: expected a friction angle from 0 to below 90"
 write_scene "$tmp/b4.toml" "dt = 0.01"
-expect_bad "$tmp/b4.toml" "above the a-priori critical time step"
+expect_bad_scene "$tmp/b4.toml" "above the a-priori critical time step"
 write_scene "$tmp/b8.toml" "dt_grow_margin = 0.5"
-expect_bad "$tmp/b8.toml" "b8.toml:4: engine.dt_grow_margin: expected a factor of at least 1"
+expect_bad_scene "$tmp/b8.toml" "b8.toml:4: engine.dt_grow_margin: expected a factor of at least 1"
 write_scene "$tmp/b5.toml" ""; sed -i 's/lattice_spacing = 0.016/lattice_spacing = 0.004/' "$tmp/b5.toml"
-expect_bad "$tmp/b5.toml" "overlap by more than 1 % of the smaller volume"
+expect_bad_scene "$tmp/b5.toml" "overlap by more than 1 % of the smaller volume"
 write_scene "$tmp/b6.toml" ""; sed -i 's|rocks/rocks.shapes.json|rocks/none.shapes.json|' "$tmp/b6.toml"
-expect_bad "$tmp/b6.toml" "none.shapes.json"
+expect_bad_scene "$tmp/b6.toml" "none.shapes.json"
 printf '[engine\ndamping = 0.3\n' > "$tmp/b7.toml"
-expect_bad "$tmp/b7.toml" "b7.toml:1:"
+expect_bad_scene "$tmp/b7.toml" "b7.toml:1:"
 echo "simulate: all checks passed"

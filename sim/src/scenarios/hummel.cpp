@@ -251,8 +251,8 @@ nlohmann::json to_json(const HummelSettings& s) {
                        "(checked every dt_check_every steps and after every break) it drops to dt_safety x that step; it grows "
                        "back when dt_safety x the critical step exceeds it by dt_grow_margin, never above dt_safety x the "
                        "a-priori step"},
-            {"dt_check_every", EngineSettings{}.dt_check_every},
-            {"dt_grow_margin", EngineSettings{}.dt_grow_margin}}},
+            {"dt_check_every", engine(s, s.load_damping).dt_check_every},
+            {"dt_grow_margin", engine(s, s.load_damping).dt_grow_margin}}},
           {"sieve_size", "intermediate side of the minimal-width box (as the generator)"},
           {"sieve_series_mm", kSieves_mm}};
 }

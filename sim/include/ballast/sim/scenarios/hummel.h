@@ -30,9 +30,8 @@ struct HummelSettings {
   double deposit_damping = 0.3;
   // While the tube is filled every contact has this friction angle and at most this stiffness (per
   // material, in series as always); the trimmed pack then settles again with the real materials.
-  // Low friction gives a denser pack, as tapping a real sample does (default run: porosity 0.445 and
-  // 155 rocks, against 0.55 and 126 at the rocks' 31 degrees); the softer contacts allow a time step
-  // 3.6x longer (2.7e-5 s against 7.5e-6 s) while filling.
+  // Low friction gives a denser pack, as tapping a real sample does, and the softer contacts allow a
+  // longer time step while filling (figures: docs/hummel.md).
   double deposit_friction_deg = 10.0;
   double deposit_kv_N_m3 = 1e10;
   std::uint64_t seed = 1;               // rock order and rotations

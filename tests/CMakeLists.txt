@@ -3,6 +3,8 @@ include(Catch)
 file(GLOB_RECURSE SHAPE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libshape/*.cpp)
 add_executable(test_shape ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${SHAPE_TESTS})
 target_link_libraries(test_shape PRIVATE ballast::shape Catch2::Catch2)
+# The folders mirror libshape/src/; shared fixtures stay at the top of tests/libshape/.
+target_include_directories(test_shape PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
 target_compile_definitions(test_shape PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
                                               BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 ballast_target_defaults(test_shape)
@@ -21,7 +23,8 @@ file(GLOB_RECURSE SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.
 if(SIM_TESTS AND TARGET ballast::sim)
   add_executable(test_sim ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${SIM_TESTS})
   target_link_libraries(test_sim PRIVATE ballast::sim Catch2::Catch2)
-  target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
+  # The folders mirror sim/src/; shared fixtures stay at the top of tests/sim/ and tests/libshape/.
+  target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
   target_compile_definitions(test_sim PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
                                               BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   ballast_target_defaults(test_sim)

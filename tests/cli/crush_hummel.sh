@@ -41,8 +41,10 @@ assert r["breaks"] >= 1, "no break at the default peak"
 assert abs(r["mass_after_kg"] - r["mass_before_kg"]) <= 1e-9 * r["mass_before_kg"], "mass not conserved"
 assert r["peak_force_N"] >= 30e3 and r["permanent_displacement_m"] > 0
 rows = list(csv.DictReader(open(d + "/peak_30kN/force_displacement.csv")))
-assert set(rows[0]) >= {"displacement_m", "force_N", "phase", "broken"}
-load = [(float(x["displacement_m"]), float(x["force_N"])) for x in rows if x["phase"] == "load"]
+assert set(rows[0]) >= {"time_s", "plate_displacement_m", "crosshead_displacement_m", "force_N", "phase", "breaks"}
+load = [(float(x["plate_displacement_m"]), float(x["force_N"])) for x in rows if x["phase"] == "load"]
+# A rigid frame: the crosshead travels with the plate.
+assert all(x["crosshead_displacement_m"] == x["plate_displacement_m"] for x in rows)
 # Stiffening: the secant slope over the last third of the loading branch exceeds that over the middle third.
 n = len(load)
 def slope(a, b): return (load[b][1] - load[a][1]) / (load[b][0] - load[a][0])

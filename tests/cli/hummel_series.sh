@@ -28,9 +28,9 @@ assert runs["seed 1 at half speed"]["plate_speed_m_s"] == 0.5 * runs["seed 1"]["
 frac, n = s["comparison"]["seating_fraction_of_peak"], s["comparison"]["points"]
 def branch(sub):
     rows = list(csv.DictReader(open(d + "/" + sub + "/peak_10kN/force_displacement.csv")))
-    seat = next(float(r["displacement_m"]) for r in rows if r["phase"] == "load" and float(r["force_N"]) >= frac * 10e3)
-    b = [(float(r["displacement_m"]) - seat, float(r["force_N"])) for r in rows
-         if r["phase"] == "load" and float(r["displacement_m"]) >= seat]
+    seat = next(float(r["plate_displacement_m"]) for r in rows if r["phase"] == "load" and float(r["force_N"]) >= frac * 10e3)
+    b = [(float(r["plate_displacement_m"]) - seat, float(r["force_N"])) for r in rows
+         if r["phase"] == "load" and float(r["plate_displacement_m"]) >= seat]
     return b
 def at(b, x):
     xs = [q[0] for q in b]

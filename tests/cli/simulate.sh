@@ -94,12 +94,26 @@ EOT
 "$ballast" simulate "$tmp/box.toml" --out "$tmp/half" --steps 1500 >/dev/null
 "$ballast" simulate "$tmp/box.toml" --out "$tmp/rest" --restart "$tmp/half/checkpoint.bin" >/dev/null
 cmp -s "$tmp/run/checkpoint.bin" "$tmp/rest/checkpoint.bin" || fail "restart differs from the uninterrupted run"
+# A restart into the folder it continues keeps the probe rows up to the checkpoint and writes the rest:
+# probes.csv then equals the uninterrupted run's.
+cp -r "$tmp/half" "$tmp/same"
+"$ballast" simulate "$tmp/box.toml" --out "$tmp/same" --restart "$tmp/same/checkpoint.bin" >/dev/null
+cmp -s "$tmp/run/probes.csv" "$tmp/same/probes.csv" || fail "probes.csv after a restart into the same folder differs from the uninterrupted run's"
+# A damaged checkpoint (one flipped bit) and another scene's checkpoint are refused in one line.
+python3 - "$tmp/half/checkpoint.bin" "$tmp/flipped.bin" <<'EOT'
+import sys
+b = bytearray(open(sys.argv[1], "rb").read()); b[len(b) // 2] ^= 0x10; open(sys.argv[2], "wb").write(b)
+EOT
+source "$(dirname "$0")/lib/expect_bad.sh"
+expect_bad "checkpoint is damaged" simulate "$tmp/box.toml" --out "$tmp/r1" --restart "$tmp/flipped.bin"
+write_scene "$tmp/other.toml" ""; sed -i 's/lattice_columns = \[3, 3\]/lattice_columns = [2, 2]/' "$tmp/other.toml"
+sed -i 's/^kv = 2e9$/kv = 3e9/' "$tmp/other.toml"
+expect_bad "belongs to another scene" simulate "$tmp/other.toml" --out "$tmp/r2" --restart "$tmp/half/checkpoint.bin"
 # And the thread count changes nothing.
 "$ballast" simulate "$tmp/box.toml" --out "$tmp/two" --threads 2 >/dev/null
 cmp -s "$tmp/run/checkpoint.bin" "$tmp/two/checkpoint.bin" || fail "two threads differ from one"
 
 # Bad scenes: one line naming the file, line and key; exit code 2; no output directory written.
-source "$(dirname "$0")/lib/expect_bad.sh"
 expect_bad_scene() {  # $1 scene, $2 expected text
   expect_bad "$2" simulate "$1" --out "$tmp/bad"
   [ ! -e "$tmp/bad/summary.json" ] || fail "output written for a bad scene"
@@ -113,7 +127,9 @@ expect_bad_scene "$tmp/b3.toml" "friction_deg: expected a friction angle from 0 
 write_scene "$tmp/b4.toml" "dt = 0.01"
 expect_bad_scene "$tmp/b4.toml" "above the a-priori critical time step"
 write_scene "$tmp/b8.toml" "dt_grow_margin = 0.5"
-expect_bad_scene "$tmp/b8.toml" "b8.toml:4: engine.dt_grow_margin: expected a factor of at least 1"
+expect_bad_scene "$tmp/b8.toml" "b8.toml:4: engine.dt_grow_margin: expected a number in [1, 1000], got 0.5"
+write_scene "$tmp/b9.toml" "dt = 0.0"
+expect_bad_scene "$tmp/b9.toml" "b9.toml:4: engine.dt: expected a number > 0 s, got 0"
 write_scene "$tmp/b5.toml" ""; sed -i 's/lattice_spacing = 0.016/lattice_spacing = 0.004/' "$tmp/b5.toml"
 expect_bad_scene "$tmp/b5.toml" "overlap by more than 1 % of the smaller volume"
 write_scene "$tmp/b6.toml" ""; sed -i 's|rocks/rocks.shapes.json|rocks/none.shapes.json|' "$tmp/b6.toml"

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 namespace ballast::cli {
 
@@ -76,6 +77,13 @@ void Args::finish() const {
     if (!read_.count(k)) throw CliError("unknown option --" + k + " (see --help)");
   for (const auto& k : given_flags_)
     if (!read_.count(k)) throw CliError("unknown option --" + k + " (see --help)");
+}
+
+void require_output_dir(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_directory(st))
+    throw CliError("--out " + path + ": exists and is not a folder (expected a folder to write into)");
 }
 
 double parse_number(const std::string& text, const std::string& what) {

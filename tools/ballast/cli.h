@@ -42,6 +42,10 @@ class Args {
   bool help_ = false;
 };
 
+// An output folder a command may write into: absent (it is created) or a folder; a file there is a
+// CliError, checked before any work starts.
+void require_output_dir(const std::string& path);
+
 // Parses a finite double / an integer, naming `what` in the error.
 double parse_number(const std::string& text, const std::string& what);
 long parse_integer(const std::string& text, const std::string& what);

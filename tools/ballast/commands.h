@@ -15,6 +15,7 @@ extern const Command kSimulate;
 extern const Command kCrushTest;
 extern const Command kHummel;
 extern const Command kReportIndex;
+extern const Command kConfigKeys;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

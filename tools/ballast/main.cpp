@@ -9,12 +9,13 @@
 #include "commands.h"
 #include "ballast/shape/io/io_error.h"
 #include "ballast/shape/types.h"
+#include "ballast/sim/sim_error.h"
 
 namespace {
 
 using ballast::cli::Command;
 
-const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kReportIndex};
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kReportIndex, &ballast::cli::kConfigKeys};
 
 void print_overview(std::ostream& os) {
   os << "ballast " << BALLAST_VERSION
@@ -68,6 +69,9 @@ int main(int argc, char** argv) {
     }
     return command->run(args);
   } catch (const ballast::cli::CliError& e) {
+    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const ballast::sim::InputError& e) {
     std::cerr << "ballast " << name << ": " << e.what() << "\n";
     return 2;
   } catch (const ballast::io::IoError& e) {

@@ -1,12 +1,14 @@
 // Eliáš's volumetric contact law (docs: ../shared/docs/physics.md, sim/README.md).
 //
 // Per real contact (a, b), with n the unit normal from a to b:
-//   F_n = k_v V_o, acting at the overlap centroid c_o, on b along +n (a gets the opposite);
+//   F_n from the overlap volume V_o by the world's normal law (mechanisms/normal_law.h; the default is
+//     Eliáš's F_n = k_v V_o), acting at the overlap centroid c_o, on b along +n (a gets the opposite);
 //   n ⟂ the least-squares plane through the surface-crossing segments (weighted by length), or the
 //     facet's plane normal when one body is a wall facet;
 //   F_s (on b): the previous step's F_s rotated with the normal's change and the mean spin about it,
 //     projected on the tangent plane, then F_s -= k_s Δu_s with Δu_s the tangential displacement of
-//     b relative to a at c_o during the last step; |F_s| <= F_n tan φ (Coulomb).
+//     b relative to a at c_o during the last step; |F_s| <= F_n tan φ (Coulomb);
+//   optionally a rolling torque (mechanisms/rolling_law.h).
 // Each contact's state lives in its own record, so contacts never influence each other.
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -67,42 +69,54 @@ class VolumetricLaw final : public Stage {
     const int nc = static_cast<int>(w.contacts.size());
     const bool ordered = static_cast<int>(w.contact_order.size()) == nc;
     friction_.assign(nc, 0.0);
+    const bool plastic = w.contact_model.normal->plastic();
+    if (plastic) plastic_.assign(nc, 0.0);
     if (areas) w.contact_patches.assign(nc, ContactPatch{});
 #pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
     for (int k = 0; k < nc; ++k) {
       const int c = ordered ? w.contact_order[k] : k;
-      friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr);
+      friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr, plastic ? &plastic_[c] : nullptr);
     }
     double dissipated = 0.0;
     for (double f : friction_) dissipated += f;  // fixed order
     w.energy.friction_J += dissipated;
+    if (plastic) {
+      double lost = 0.0;
+      for (double f : plastic_) lost += f;
+      w.energy.plastic_J += lost;
+    }
   }
 
  private:
-  static void reset(Contact& c) {
+  // The contact ends. A plastic law's energy still stored is lost (`plastic` receives it).
+  static void reset(Contact& c, double* plastic) {
+    if (plastic) *plastic += c.state.normal_energy_J;
     c.real = false;
     c.volume_m3 = 0.0;
     c.force_on_b.setZero();
+    c.torque_on_b.setZero();
     c.sliding = false;
     c.state.shear_N.setZero();
     c.state.normal.setZero();
     c.state.normal_force_N = 0.0;
     c.state.normal_energy_J = 0.0;
+    c.state.law_state.fill(0.0);
   }
 
-  // Returns the energy dissipated by sliding in this step (J).
-  static double update(World& w, Contact& c, double dt, ContactPatch* patch) {
+  // Returns the energy dissipated by sliding (and rolling) in this step (J); a plastic normal law's
+  // dissipation is added to *plastic.
+  static double update(World& w, Contact& c, double dt, ContactPatch* patch, double* plastic) {
     const Body &A = w.bodies[c.a], &B = w.bodies[c.b];
     const Placement &PA = w.placements[c.a], &PB = w.placements[c.b];
     if (!PA.bounds.overlaps(PB.bounds)) {
-      reset(c);
+      reset(c, plastic);
       return 0.0;
     }
     thread_local Overlap ov;
     const bool hit = intersect(PA.view(*A.shape), PB.view(*B.shape), ov, IntersectionHint{c.state.separating_plane});
     c.state.separating_plane = ov.separating_plane;
     if (!hit) {
-      reset(c);
+      reset(c, plastic);
       return 0.0;
     }
     Vec3 n;
@@ -113,15 +127,17 @@ class VolumetricLaw final : public Stage {
     else
       n = fit_contact_normal(ov.crossings, B.x - A.x);
     const PairLaw& law = w.materials.pair(A.material, B.material);
+    const ContactModel& model = w.contact_model;
     const Vec3 p = ov.centroid;
-    const double fn = law.kv_N_m3 * ov.volume;
+    ContactState& s = c.state;
+    const NormalOutput normal = model.normal->force({ov.volume, law.kv_N_m3}, s.law_state.data() + model.normal_slot);
+    const double fn = normal.force_N;
 
     // Relative velocity of b's material to a's at the contact point, over the last step.
     const Vec3 vrel = (B.v + B.w.cross(p - B.x)) - (A.v + A.w.cross(p - A.x));
     const Vec3 du = vrel * dt;
     const double approach = -du.dot(n);
 
-    ContactState& s = c.state;
     Vec3 fs = Vec3::Zero();
     if (s.normal.squaredNorm() > 0.0) {
       fs = rotate_from_to(s.shear_N, s.normal, n);
@@ -144,10 +160,32 @@ class VolumetricLaw final : public Stage {
     ContactPatch measured;
     if (fresh || patch) measured = loop_patch(ov.crossings, n);
     if (patch) *patch = measured;
-    if (fresh)
+    if (fresh) {
       s.normal_energy_J = measured.area_m2 > 0.0 ? 0.5 * fn * ov.volume / measured.area_m2 : 0.0;
-    else
-      s.normal_energy_J += 0.5 * (s.normal_force_N + fn) * approach;
+      const double kept = model.normal->stored_fraction_when_fresh();
+      if (kept != 1.0) s.normal_energy_J *= kept;
+    } else {
+      const double work = 0.5 * (s.normal_force_N + fn) * approach;
+      if (normal.dissipated_fraction > 0.0) {
+        const double lost = normal.dissipated_fraction * work;
+        *plastic += lost;
+        s.normal_energy_J += work - lost;
+      } else {
+        s.normal_energy_J += work;
+      }
+    }
+    if (model.rolling) {
+      RollingInput in;
+      in.normal = n;
+      in.previous_normal = s.normal;
+      in.rotation_rad = (B.w - A.w) * dt;
+      in.normal_force_N = fn;
+      in.radius_m = rolling_radius(A, B);
+      in.ks_N_m = law.ks_N_m;
+      const RollingOutput r = model.rolling->torque(in, s.law_state.data() + model.rolling_slot);
+      c.torque_on_b = r.torque_on_b_Nm;
+      dissipated += r.dissipated_J;
+    }
     s.normal_force_N = fn;
     s.shear_N = fs;
     s.normal = n;
@@ -159,7 +197,7 @@ class VolumetricLaw final : public Stage {
     return dissipated;
   }
 
-  std::vector<double> friction_;
+  std::vector<double> friction_, plastic_;
 };
 
 }  // namespace

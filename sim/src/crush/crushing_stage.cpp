@@ -5,18 +5,11 @@
 #include <sstream>
 
 #include "ballast/sim/crushing.h"
+#include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
 namespace {
-
-double unit_hash(std::uint64_t seed, std::uint64_t id) {  // splitmix64 -> [0, 1)
-  std::uint64_t z = seed * 0x9e3779b97f4a7c15ull + id + 0x632be59bd9b4e019ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
 
 class Crushing final : public Stage {
  public:
@@ -49,27 +42,7 @@ class Crushing final : public Stage {
   }
 
  private:
-  double strength(const Body& b, const Mat3& sigma) const {
-    const double r = b.shape->local.r_eq(), V = b.shape->local.volume();
-    switch (s_.criterion) {
-      case CrushCriterion::seed: return s_.f0_Pa_m / r;
-      case CrushCriterion::weibull: {
-        const double u = unit_hash(s_.seed, static_cast<std::uint64_t>(b.id));
-        return s_.weibull_sigma0_Pa * std::pow(s_.weibull_V0_m3 / V * std::log(1.0 / (1.0 - u)), 1.0 / s_.weibull_m);
-      }
-      case CrushCriterion::mohr_coulomb: {
-        // Expressed as the von Mises stress at which the Mohr–Coulomb condition is reached for this
-        // stress state's shape: scale σ by t until (σ_I − σ_III)/2 = c cos φ − (σ_I + σ_III)/2 sin φ.
-        Eigen::SelfAdjointEigenSolver<Mat3> eig(sigma, Eigen::EigenvaluesOnly);
-        const double s1 = eig.eigenvalues()(2), s3 = eig.eigenvalues()(0);
-        const double phi = s_.mc_phi_deg * M_PI / 180.0, c = s_.mc_c0_Pa_m / r;
-        const double load = 0.5 * (s1 - s3) + 0.5 * (s1 + s3) * std::sin(phi);
-        if (!(load > 0.0)) return std::numeric_limits<double>::infinity();
-        return von_mises(sigma) * c * std::cos(phi) / load;
-      }
-    }
-    return std::numeric_limits<double>::infinity();
-  }
+  double strength(const Body& b, const Mat3& sigma) const { return s_.strength->strength_Pa(b, sigma); }
 
   void split(Simulation& sim, int i, const Mat3& sigma, double vm, double strength) {
     World& w = sim.world();
@@ -84,6 +57,9 @@ class Crushing final : public Stage {
         released += c.state.normal_energy_J;
         const double ks = w.materials.pair(w.bodies[c.a].material, w.bodies[c.b].material).ks_N_m;
         if (ks > 0.0) released += 0.5 * c.state.shear_N.squaredNorm() / ks;
+        if (const ContactModel& m = w.contact_model; m.rolling)
+          released += m.rolling->stored_J(c.state.law_state.data() + m.rolling_slot,
+                                          rolling_radius(w.bodies[c.a], w.bodies[c.b]), ks);
       }
       c.real = false;
       c.state = ContactState{};
@@ -133,27 +109,15 @@ class Crushing final : public Stage {
 
 }  // namespace
 
-const char* to_string(CrushCriterion c) {
-  switch (c) {
-    case CrushCriterion::seed: return "seed";
-    case CrushCriterion::weibull: return "weibull";
-    case CrushCriterion::mohr_coulomb: return "mohr-coulomb";
-  }
-  return "?";
-}
-
 void validate(const CrushSettings& s) {
-  if (!(s.f0_Pa_m > 0.0)) throw SimError("crushing f0: expected a positive strength constant in Pa·m");
-  if (!(s.min_r_eq_m >= 0.0)) throw SimError("crushing min_r_eq: expected a non-negative length in m");
-  if (s.every < 1) throw SimError("crushing every: expected a positive number of steps");
-  if (!(s.weibull_sigma0_Pa > 0.0 && s.weibull_V0_m3 > 0.0 && s.weibull_m > 0.0))
-    throw SimError("crushing weibull: sigma0, V0 and m must be positive");
-  if (!(s.mc_c0_Pa_m > 0.0 && s.mc_phi_deg >= 0.0 && s.mc_phi_deg < 90.0))
-    throw SimError("crushing mohr-coulomb: c0 > 0 and 0 <= phi < 90 degrees expected");
+  if (!(s.min_r_eq_m >= 0.0)) throw InputError("crushing min_r_eq: expected a non-negative length in m");
+  if (s.every < 1) throw InputError("crushing every: expected a positive number of steps");
 }
 
-std::unique_ptr<Stage> make_crushing(const CrushSettings& s, std::vector<BreakEvent>* events) {
-  validate(s);
+std::unique_ptr<Stage> make_crushing(const CrushSettings& settings, std::vector<BreakEvent>* events) {
+  validate(settings);
+  CrushSettings s = settings;
+  if (!s.strength) s.strength = make_crush_settings(MechanismSettings{}).strength;  // the seed's law
   return std::make_unique<Crushing>(s, events);
 }
 

@@ -24,6 +24,7 @@ class ForceSum final : public Stage {
     const Vec3 g = sim.settings().gravity_m_s2;
     const int n = static_cast<int>(w.bodies.size());
     const bool listed = static_cast<int>(w.contact_start.size()) == n + 1;
+    const bool torques = w.contact_model.rolling != nullptr;  // contacts carry pure torques too
 #pragma omp parallel for schedule(static) if (n > 512)
     for (int i = 0; i < n; ++i) {
       Body& b = w.bodies[i];
@@ -35,6 +36,7 @@ class ForceSum final : public Stage {
           const Vec3 fi = (w.contact_refs[r] & 1) ? c.force_on_b : Vec3(-c.force_on_b);
           f += fi;
           t += (c.point - b.x).cross(fi);
+          if (torques) t += (w.contact_refs[r] & 1) ? c.torque_on_b : Vec3(-c.torque_on_b);
         }
       if (b.dynamic()) f += b.mass_kg * g;
       b.force += f;

@@ -10,15 +10,15 @@ namespace ballast::sim {
 
 Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(world)), settings_(settings) {
   if (!(settings_.damping >= 0.0 && settings_.damping < 1.0))
-    throw SimError("damping: expected a Cundall damping factor from 0 to below 1");
+    throw InputError("damping: expected a Cundall damping factor from 0 to below 1");
   if (!(settings_.dt_safety > 0.0 && settings_.dt_safety <= 1.0))
-    throw SimError("dt_safety: expected a fraction of the critical step in (0, 1]");
+    throw InputError("dt_safety: expected a fraction of the critical step in (0, 1]");
   if (!(settings_.verlet_margin_rel > 0.0 && settings_.verlet_margin_rel <= 2.0))
-    throw SimError("verlet_margin: expected a fraction of the smallest r_eq in (0, 2]");
-  if (settings_.dt_check_every < 1) throw SimError("dt_check_every: expected a positive number of steps");
+    throw InputError("verlet_margin: expected a fraction of the smallest r_eq in (0, 2]");
+  if (settings_.dt_check_every < 1) throw InputError("dt_check_every: expected a positive number of steps");
   if (!(settings_.dt_grow_margin >= 1.0))
-    throw SimError("dt_grow_margin: expected a factor of at least 1 (how far the safe step must exceed the step to grow)");
-  if (!settings_.gravity_m_s2.allFinite()) throw SimError("gravity: expected three finite numbers in m/s^2");
+    throw InputError("dt_grow_margin: expected a factor of at least 1 (how far the safe step must exceed the step to grow)");
+  if (!settings_.gravity_m_s2.allFinite()) throw InputError("gravity: expected three finite numbers in m/s^2");
   stages_.push_back(make_reset_forces());
   stages_.push_back(make_broad_phase());
   stages_.push_back(make_volumetric_law());
@@ -33,7 +33,7 @@ Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(
         m.precision(3);
         m << "dt: " << settings_.dt_s << " s is above the a-priori critical time step " << crit
           << " s (2 sqrt(m / (k_v (4/3) pi r_eq^2 + k_s)) for the lightest rock); use a smaller dt or dt_safety";
-        throw SimError(m.str());
+        throw InputError(m.str());
       }
       world_.dt_s = settings_.dt_s;
     } else {
@@ -52,7 +52,7 @@ void Simulation::insert_before(const std::string& before, std::unique_ptr<Stage>
       stages_.insert(it, std::move(stage));
       return;
     }
-  throw SimError("no stage named '" + before + "'");
+  throw std::logic_error("no stage named '" + before + "'");
 }
 
 void Simulation::append(std::unique_ptr<Stage> stage) { stages_.push_back(std::move(stage)); }
@@ -92,12 +92,13 @@ void Simulation::step() {
 double Simulation::a_priori_dt() const {
   double dt = std::numeric_limits<double>::infinity();
   const auto& mats = world_.materials;
+  const double factor = world_.contact_model.stiffness_factor();  // the normal law's stiffest branch
   for (const Body& b : world_.bodies) {
     if (!b.dynamic()) continue;
     const double r = b.shape->local.r_eq();
     double k = 0.0;
     for (int j = 0; j < mats.size(); ++j)
-      k = std::max(k, mats.pair(b.material, j).kv_N_m3 * 4.0 / 3.0 * M_PI * r * r + mats.pair(b.material, j).ks_N_m);
+      k = std::max(k, mats.pair(b.material, j).kv_N_m3 * factor * 4.0 / 3.0 * M_PI * r * r + mats.pair(b.material, j).ks_N_m);
     dt = std::min(dt, 2.0 * std::sqrt(b.mass_kg / k));
   }
   return dt;
@@ -118,11 +119,17 @@ void Simulation::update_energy() {
     e.potential_J -= b.mass_kg * g.dot(b.x);
   }
   e.potential_max_J = std::max(e.potential_max_J, e.potential_J);
+  e.rolling_elastic_J = 0.0;
+  const ContactModel& model = world_.contact_model;
   for (const Contact& c : world_.contacts) {
     if (!c.real) continue;
     e.normal_elastic_J += c.state.normal_energy_J;
     const double ks = world_.materials.pair(world_.bodies[c.a].material, world_.bodies[c.b].material).ks_N_m;
     if (ks > 0.0) e.shear_elastic_J += 0.5 * c.state.shear_N.squaredNorm() / ks;
+    if (model.rolling) {
+      const double r = rolling_radius(world_.bodies[c.a], world_.bodies[c.b]);
+      e.rolling_elastic_J += model.rolling->stored_J(c.state.law_state.data() + model.rolling_slot, r, ks);
+    }
   }
 }
 

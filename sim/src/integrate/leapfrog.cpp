@@ -94,7 +94,7 @@ class LeapFrog final : public Stage {
       if (!(b.force.allFinite() && b.torque.allFinite() && b.x.allFinite() && b.v.allFinite())) {
         std::ostringstream m;
         m << "step " << w.step << ": non-finite force or state on body " << b.id;
-        throw SimError(m.str());
+        throw RunError(m.str());
       }
     }
     const auto& e = w.energy;
@@ -110,7 +110,7 @@ class LeapFrog final : public Stage {
       m.precision(3);
       m << "step " << w.step << ": kinetic energy " << e.kinetic_J << " J exceeds " << sim.settings().blowup_factor
         << " x the energy put in (" << available << " J): the run is unstable (time step too large?)";
-      throw SimError(m.str());
+      throw RunError(m.str());
     }
   }
 

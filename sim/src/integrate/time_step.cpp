@@ -41,6 +41,8 @@ double body_critical_step(const World& w, int i) {
   for (int k = 0; k < 3; ++k) D[3 + k] = 1.0 / std::sqrt(b.inertia_kg_m2[k]);
   Mat6 A = Mat6::Zero();  // D K D
   bool any = false;
+  const ContactModel& model = w.contact_model;
+  const double stiffness_factor = model.stiffness_factor();  // the normal law's stiffest branch
   auto add = [&](double k, const Vec3& r, const Vec3& d) {
     Vec6 g;
     g << d, r.cross(d);
@@ -54,7 +56,7 @@ double body_critical_step(const World& w, int i) {
     const PairLaw& law = w.materials.pair(w.bodies[c.a].material, w.bodies[c.b].material);
     const Vec3 r = Rt * (c.point - b.x), n = Rt * c.state.normal;
     const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    const double kn = law.kv_N_m3 * patch.area_m2;
+    const double kn = law.kv_N_m3 * stiffness_factor * patch.area_m2;
     add(kn, r, n);
     add(law.ks_N_m, r, t1);
     add(law.ks_N_m, r, t2);
@@ -63,6 +65,12 @@ double body_critical_step(const World& w, int i) {
     const Mat3 Kt = kn * N * S * N.transpose();
     for (int p = 0; p < 3; ++p)
       for (int q = 0; q <= p; ++q) A(3 + p, 3 + q) += D[3 + p] * D[3 + q] * Kt(p, q);
+    if (model.rolling) {  // rolling resistance: k_r about the tangent axes
+      const double r = rolling_radius(w.bodies[c.a], w.bodies[c.b]);
+      const Mat3 Kr = model.rolling->stiffness_Nm(r, law.ks_N_m) * (Mat3::Identity() - n * n.transpose());
+      for (int p = 0; p < 3; ++p)
+        for (int q = 0; q <= p; ++q) A(3 + p, 3 + q) += D[3 + p] * D[3 + q] * Kr(p, q);
+    }
     any = true;
   }
   if (!any) return std::numeric_limits<double>::infinity();
@@ -105,7 +113,7 @@ class TimeStepCheck final : public Stage {
     msg << "step " << w.step << ": time step " << w.dt_s << " s exceeds the critical step " << dt_c
         << " s of the current contacts (body " << worst << ")";
     switch (sim.settings().on_unstable) {
-      case UnstablePolicy::stop: throw SimError(msg.str() + "; stopping (on_unstable = stop)");
+      case UnstablePolicy::stop: throw RunError(msg.str() + "; stopping (on_unstable = stop)");
       case UnstablePolicy::warn:
         if (sim.notices().size() < 100) sim.notices().push_back(msg.str());
         break;

@@ -5,12 +5,22 @@
 #include <sstream>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
 namespace {
 
 constexpr char kMagic[] = "BALLAST-CHECKPOINT";
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
 
 class Out {
  public:
@@ -59,9 +69,10 @@ class In {
     return n;
   }
   [[noreturn]] void bad(const std::string& what) const {
-    throw SimError(path_ + ": not a valid checkpoint (" + what + " at byte " + std::to_string(p_) + ")");
+    throw InputError(path_ + ": not a valid checkpoint (" + what + " at byte " + std::to_string(p_) + ")");
   }
   bool done() const { return p_ == b_.size(); }
+  std::uint64_t position() const { return p_; }
 
  private:
   void need(std::uint64_t n) const {
@@ -74,18 +85,20 @@ class In {
 
 }  // namespace
 
-void write_checkpoint(const World& w, const std::string& path) {
-  io::write_file_atomically(path, [&](std::ostream& os) {
+void write_checkpoint(const World& w, const std::string& path, const std::string& fingerprint) {
+  std::ostringstream os;
+  {
     Out o(os);
     os.write(kMagic, sizeof(kMagic) - 1);
     o.pod<std::uint32_t>(kCheckpointVersion);
+    o.str(fingerprint);
     o.pod(w.time_s);
     o.pod(w.step);
     o.pod(w.dt_s);
     o.pod(w.next_id);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
-                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J})
+                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J})
       o.pod(x);
     // Materials, then explicit pair laws.
     o.pod<std::uint64_t>(w.materials.size());
@@ -94,6 +107,14 @@ void write_checkpoint(const World& w, const std::string& path) {
       o.str(m.name);
       for (double x : {m.density_kg_m3, m.kv_N_m3, m.ks_N_m, m.friction_deg}) o.pod(x);
       o.pod<std::uint8_t>(m.crushable);
+    }
+    // The contact model: its mechanisms by name, with every parameter.
+    o.str(w.contact_model.normal_name);
+    o.str(w.contact_model.rolling_name);
+    o.pod<std::uint64_t>(w.contact_model.params.size());
+    for (const auto& [k, v] : w.contact_model.params) {
+      o.str(k);
+      o.pod(v);
     }
     std::vector<std::pair<int, int>> pairs;
     for (int a = 0; a < w.materials.size(); ++a)
@@ -155,20 +176,40 @@ void write_checkpoint(const World& w, const std::string& path) {
       o.pod(c.state.normal_force_N);
       o.pod(c.state.normal_energy_J);
       o.pod<std::int32_t>(c.state.separating_plane);
+      for (double x : c.state.law_state) o.pod(x);
     }
-  });
+  }
+  std::string bytes = os.str();
+  const std::uint64_t sum = fnv1a(bytes.data(), bytes.size());
+  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
+  io::write_file_atomically(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
-World read_checkpoint(const std::string& path) {
-  const std::string bytes = io::read_file(path);
-  In in(bytes, path);
+World read_checkpoint(const std::string& path, const std::string& fingerprint) {
+  std::string bytes = io::read_file(path);
   if (bytes.compare(0, sizeof(kMagic) - 1, kMagic) != 0)
-    throw SimError(path + ": not a ballast checkpoint (no BALLAST-CHECKPOINT header)");
+    throw InputError(path + ": not a ballast checkpoint (no BALLAST-CHECKPOINT header)");
+  {
+    In head(bytes, path);
+    for (size_t i = 0; i < sizeof(kMagic) - 1; ++i) head.pod<char>();
+    const auto version = head.pod<std::uint32_t>();
+    if (version != kCheckpointVersion)
+      throw InputError(path + ": checkpoint version " + std::to_string(version) + ", this build reads version " +
+                       std::to_string(kCheckpointVersion));
+  }
+  if (bytes.size() < sizeof(kMagic) - 1 + 4 + 8) throw InputError(path + ": not a valid checkpoint (truncated)");
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
+  bytes.resize(bytes.size() - sizeof stored);
+  if (fnv1a(bytes.data(), bytes.size()) != stored)
+    throw InputError(path + ": the checkpoint is damaged (its checksum does not match its contents)");
+  In in(bytes, path);
   for (size_t i = 0; i < sizeof(kMagic) - 1; ++i) in.pod<char>();
-  const auto version = in.pod<std::uint32_t>();
-  if (version != kCheckpointVersion)
-    throw SimError(path + ": checkpoint version " + std::to_string(version) + ", this build reads version " +
-                   std::to_string(kCheckpointVersion));
+  in.pod<std::uint32_t>();
+  const std::string written_for = in.str();
+  if (!fingerprint.empty() && written_for != fingerprint)
+    throw InputError(path + ": the checkpoint belongs to another scene (fingerprint " + written_for + ", this scene's is " +
+                     fingerprint + ")");
   World w;
   w.time_s = in.pod<double>();
   w.step = in.pod<std::int64_t>();
@@ -176,7 +217,8 @@ World read_checkpoint(const std::string& path) {
   w.next_id = in.pod<std::int64_t>();
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,
-                    &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J})
+                    &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J, &e.plastic_J,
+                    &e.rolling_elastic_J})
     *x = in.pod<double>();
   const auto nm = in.count(1 << 16);
   for (std::uint64_t i = 0; i < nm; ++i) {
@@ -188,6 +230,20 @@ World read_checkpoint(const std::string& path) {
     m.friction_deg = in.pod<double>();
     m.crushable = in.pod<std::uint8_t>() != 0;
     w.materials.add(m, path + ": material");
+  }
+  {
+    const std::string normal = in.str(), rolling = in.str();
+    ParamValues params;
+    const auto n = in.count(1 << 10);
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const std::string k = in.str();
+      params[k] = in.pod<double>();
+    }
+    try {
+      w.contact_model = make_contact_model(normal, rolling, params);
+    } catch (const std::exception& err) {
+      in.bad(std::string("contact model: ") + err.what());
+    }
   }
   const auto np = in.count(1 << 20);
   for (std::uint64_t i = 0; i < np; ++i) {
@@ -259,6 +315,7 @@ World read_checkpoint(const std::string& path) {
     c.state.normal_force_N = in.pod<double>();
     c.state.normal_energy_J = in.pod<double>();
     c.state.separating_plane = in.pod<std::int32_t>();
+    for (double& x : c.state.law_state) x = in.pod<double>();
     w.contacts.push_back(c);  // indices resolved by the broad phase's first rebuild
   }
   if (!in.done()) in.bad("trailing bytes");

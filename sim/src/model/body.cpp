@@ -59,7 +59,7 @@ Body make_body(const ConvexPolyhedron& world_shape, int material, BodyKind kind,
   b.q = Quat(R).normalized();
   b.shape = Shape::make(std::move(local));
   if (kind == BodyKind::dynamic && !(b.mass_kg > 0.0 && (b.inertia_kg_m2.array() > 0.0).all()))
-    throw SimError("a dynamic body needs a positive mass and inertia (density " + std::to_string(density_kg_m3) + ")");
+    throw InputError("a dynamic body needs a positive mass and inertia (density " + std::to_string(density_kg_m3) + ")");
   return b;
 }
 

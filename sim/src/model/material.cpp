@@ -26,25 +26,25 @@ double series(double k1, double k2) { return k1 + k2 > 0.0 ? k1 * k2 / (k1 + k2)
 
 void validate_pair_values(double kv, double ks, double phi_deg, const std::string& where) {
   if (!(std::isfinite(kv) && kv > 0.0))
-    throw SimError(where + ": kv: expected a positive normal volumetric stiffness in N/m^3, got " + num(kv));
+    throw InputError(where + ": kv: expected a positive normal volumetric stiffness in N/m^3, got " + num(kv));
   if (!(std::isfinite(ks) && ks >= 0.0))
-    throw SimError(where + ": ks: expected a non-negative shear stiffness in N/m, got " + num(ks));
+    throw InputError(where + ": ks: expected a non-negative shear stiffness in N/m, got " + num(ks));
   if (!(std::isfinite(phi_deg) && phi_deg >= 0.0 && phi_deg < 90.0))
-    throw SimError(where + ": friction_deg: expected a friction angle from 0 to below 90 degrees, got " + num(phi_deg));
+    throw InputError(where + ": friction_deg: expected a friction angle from 0 to below 90 degrees, got " + num(phi_deg));
 }
 
 int MaterialTable::add(const Material& m, const std::string& where) {
   if (!(std::isfinite(m.density_kg_m3) && m.density_kg_m3 > 0.0))
-    throw SimError(where + ": density: expected a positive density in kg/m^3, got " + num(m.density_kg_m3));
+    throw InputError(where + ": density: expected a positive density in kg/m^3, got " + num(m.density_kg_m3));
   validate_pair_values(m.kv_N_m3, m.ks_N_m, m.friction_deg, where);
-  if (find(m.name) >= 0) throw SimError(where + ": material '" + m.name + "' is defined twice");
+  if (find(m.name) >= 0) throw InputError(where + ": material '" + m.name + "' is defined twice");
   materials_.push_back(m);
   rebuild();
   return size() - 1;
 }
 
 void MaterialTable::set_pair(int a, int b, double kv, double ks, double phi_deg, const std::string& where) {
-  if (a < 0 || b < 0 || a >= size() || b >= size()) throw SimError(where + ": unknown material in pair");
+  if (a < 0 || b < 0 || a >= size() || b >= size()) throw InputError(where + ": unknown material in pair");
   validate_pair_values(kv, ks, phi_deg, where);
   for (size_t i = 0; i < override_keys_.size(); ++i)
     if (override_keys_[i] == std::pair{std::min(a, b), std::max(a, b)}) {

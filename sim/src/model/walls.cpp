@@ -15,12 +15,12 @@ Facet facing(Facet f, const Vec3& normal) {
 }  // namespace
 
 std::vector<ConvexPolyhedron> facet_solids(const std::vector<Facet>& facets, double thickness_m) {
-  if (!(thickness_m > 0.0)) throw SimError("wall thickness: expected a positive length in m");
+  if (!(thickness_m > 0.0)) throw InputError("wall thickness: expected a positive length in m");
   double scale = 0.0;
   for (const auto& f : facets) {
     const double a = 0.5 * (f.v[1] - f.v[0]).cross(f.v[2] - f.v[0]).norm();
     const double l = std::max({(f.v[1] - f.v[0]).norm(), (f.v[2] - f.v[1]).norm(), (f.v[0] - f.v[2]).norm()});
-    if (!(a > 1e-9 * l * l)) throw SimError("wall facet with no area (collinear or repeated vertices)");
+    if (!(a > 1e-9 * l * l)) throw InputError("wall facet with no area (collinear or repeated vertices)");
     scale = std::max(scale, l);
   }
   const double tol = 1e-9 * scale;
@@ -56,9 +56,9 @@ std::vector<ConvexPolyhedron> facet_solids(const std::vector<Facet>& facets, dou
 }
 
 std::vector<Facet> prism_tube_facets(double corner_radius_m, double height_m, int segments, double z0_m) {
-  if (!(corner_radius_m > 0.0)) throw SimError("tube radius: expected a positive length in m");
-  if (!(height_m > 0.0)) throw SimError("tube height: expected a positive length in m");
-  if (segments < 3) throw SimError("tube segments: expected at least 3 sides");
+  if (!(corner_radius_m > 0.0)) throw InputError("tube radius: expected a positive length in m");
+  if (!(height_m > 0.0)) throw InputError("tube height: expected a positive length in m");
+  if (segments < 3) throw InputError("tube segments: expected at least 3 sides");
   std::vector<Facet> out;
   const double z1 = z0_m + height_m;
   for (int k = 0; k < segments; ++k) {
@@ -74,8 +74,8 @@ std::vector<Facet> prism_tube_facets(double corner_radius_m, double height_m, in
 }
 
 std::vector<Facet> prism_cap_facets(double corner_radius_m, int segments, double z_m, bool facing_up) {
-  if (!(corner_radius_m > 0.0)) throw SimError("cap radius: expected a positive length in m");
-  if (segments < 3) throw SimError("cap segments: expected at least 3 sides");
+  if (!(corner_radius_m > 0.0)) throw InputError("cap radius: expected a positive length in m");
+  if (segments < 3) throw InputError("cap segments: expected at least 3 sides");
   std::vector<Facet> out;
   const Vec3 centre(0.0, 0.0, z_m);
   for (int k = 0; k < segments; ++k) {
@@ -88,7 +88,7 @@ std::vector<Facet> prism_cap_facets(double corner_radius_m, int segments, double
 }
 
 std::vector<Facet> square_facets(const Vec3& centre, const Vec3& normal, double size_m) {
-  if (!(size_m > 0.0)) throw SimError("wall size: expected a positive length in m");
+  if (!(size_m > 0.0)) throw InputError("wall size: expected a positive length in m");
   const Vec3 n = normal.normalized();
   const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
   const double h = 0.5 * size_m;

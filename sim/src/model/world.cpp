@@ -7,7 +7,7 @@ namespace ballast::sim {
 
 double EnergyLedger::residual() const {
   const double scale = std::max({std::abs(kinetic_J), std::abs(potential_J - 0.0), std::abs(normal_elastic_J),
-                                 std::abs(damping_J), std::abs(friction_J), std::abs(driven_work_J),
+                                 std::abs(damping_J), std::abs(friction_J), std::abs(plastic_J), std::abs(driven_work_J),
                                  std::abs(initial_total_J), 1e-300});
   return (total() - initial_total_J) / scale;
 }

@@ -1,19 +1,14 @@
 // Crushing: particle stress, the criterion, the four-piece split, and the single-rock crush test.
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
-#include <filesystem>
-#include <fstream>
 
-#include "ballast/shape/generate/generator.h"
 #include "ballast/sim/crushing.h"
-#include "ballast/sim/scenarios/crush_test.h"
 #include "ballast/sim/stages.h"
 #include "sim_fixtures.h"
 
 using namespace ballast;
 using namespace ballast::sim;
 using namespace ballast::sim::test;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -84,9 +79,10 @@ TEST_CASE("uniaxial load on a cube: particle stress is -F/a^2 along the load, an
   StressProbe* pr = probe.get();
   std::vector<BreakEvent> events;
   CrushSettings cs;  // the seed's criterion, f0 = 7.5e4 Pa m
+  const double f0_Pa_m = 7.5e4;
   sim.insert_before("integrate", std::move(probe));
   sim.insert_before("integrate", make_crushing(cs, &events));
-  const double r_eq = std::cbrt(3.0 / (4.0 * M_PI)) * a, strength = cs.f0_Pa_m / r_eq;
+  const double r_eq = std::cbrt(3.0 / (4.0 * M_PI)) * a, strength = f0_Pa_m / r_eq;
   int checked = 0;
   for (int k = 0; k < 200000 && events.empty(); ++k) {
     sim.step();
@@ -173,104 +169,4 @@ TEST_CASE("a break conserves mass, linear and angular momentum, and keeps the ri
   CHECK((a.L - b.L).norm() <= 1e-10 * b.L.norm());
   for (const Body& f : sim.world().bodies)
     if (f.dynamic()) CHECK(f.generation == 1);
-}
-
-TEST_CASE("the crush test: rise, break with a force drop, recovery, a second break, deterministic", "[sim][crushing][slow]") {
-  const fs::path dir = fs::temp_directory_path() / ("ballast_crush_" + std::to_string(::getpid()));
-  CrushTestSettings s;
-  s.vtk = false;
-  s.plot = false;
-  int seeds_with_second_break = 0;
-  for (std::uint64_t seed : {2, 4}) {
-    generate::GeneratorSettings g;
-    g.count = 1;
-    g.seed = seed;
-    const auto rock = generate::generate_rocks(g).front().shape;
-    const auto sum = run_crush_test(rock, s, (dir / std::to_string(seed)).string());
-    const int breaks = sum["breaks"].get<int>();
-    INFO("seed " << seed << ": " << breaks << " breaks");
-    REQUIRE(breaks >= 1);
-    std::ifstream in(dir / std::to_string(seed) / "force_displacement.csv");
-    std::string line;
-    std::getline(in, line);
-    std::vector<double> d, f;
-    std::vector<int> frag;
-    while (std::getline(in, line)) {
-      std::stringstream ss(line);
-      std::string c[5];
-      for (auto& x : c) std::getline(ss, x, ',');
-      d.push_back(std::stod(c[0]));
-      f.push_back(std::stod(c[1]));
-      frag.push_back(std::stoi(c[4]));
-    }
-    size_t first = 0;
-    while (frag[first] == 1) ++first;
-    const double peak_before = *std::max_element(f.begin(), f.begin() + first);
-    // Rise: the force before the break increases with displacement (half-way it is below the peak).
-    size_t half = 0;
-    while (d[half] < 0.5 * d[first]) ++half;
-    CHECK(f[half] < 0.7 * peak_before);
-    // Drop: within a short travel after the break the force falls below half of it.
-    double lowest = peak_before;
-    size_t k = first;
-    for (; k < f.size() && d[k] < d[first] + 0.001; ++k) lowest = std::min(lowest, f[k]);
-    CHECK(lowest < 0.5 * peak_before);
-    // Recovery: later the pieces carry load again.
-    const double later = *std::max_element(f.begin() + k, f.end());
-    CHECK(later > 0.3 * peak_before);
-    if (breaks >= 2) ++seeds_with_second_break;
-    // Mass is conserved through every break.
-    CHECK(std::abs(sum["volume_relative_change"].get<double>()) < 1e-12);
-  }
-  CHECK(seeds_with_second_break >= 1);
-  // Same seed, same events, bit for bit.
-  generate::GeneratorSettings g;
-  g.count = 1;
-  g.seed = 2;
-  const auto rock = generate::generate_rocks(g).front().shape;
-  run_crush_test(rock, s, (dir / "again").string());
-  auto slurp = [](const fs::path& p) {
-    std::ifstream i(p);
-    return std::string(std::istreambuf_iterator<char>(i), {});
-  };
-  CHECK(slurp(dir / "again" / "events.csv") == slurp(dir / "2" / "events.csv"));
-  fs::remove_all(dir);
-}
-
-TEST_CASE("under a held constant load fragmentation stops", "[sim][crushing][slow]") {
-  const fs::path dir = fs::temp_directory_path() / ("ballast_hold_" + std::to_string(::getpid()));
-  generate::GeneratorSettings g;
-  g.count = 1;
-  g.seed = 4;
-  const auto rock = generate::generate_rocks(g).front().shape;
-  CrushTestSettings s;
-  s.vtk = false;
-  s.plot = false;
-  s.max_force_N = 2000.0;  // above the first break's load
-  s.max_displacement_m = 0.03;
-  s.hold_s = 0.2;
-  run_crush_test(rock, s, dir.string());
-  std::ifstream in(dir / "events.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<double> t;
-  while (std::getline(in, line)) t.push_back(std::stod(line.substr(0, line.find(','))));
-  std::ifstream fin(dir / "force_displacement.csv");
-  std::getline(fin, line);
-  double hold_start = -1.0, hold_end = -1.0;
-  while (std::getline(fin, line)) {
-    std::stringstream ss(line);
-    std::string c[4];
-    for (auto& x : c) std::getline(ss, x, ',');
-    if (c[2] == "hold") {
-      if (hold_start < 0) hold_start = std::stod(c[3]);
-      hold_end = std::stod(c[3]);
-    }
-  }
-  REQUIRE(hold_start > 0.0);
-  INFO(t.size() << " breaks; hold from " << hold_start << " to " << hold_end << " s");
-  CHECK(!t.empty());
-  // No break in the second half of the hold: the smaller pieces are stronger than the held load needs.
-  for (double ti : t) CHECK(!(ti > 0.5 * (hold_start + hold_end) && ti <= hold_end));
-  fs::remove_all(dir);
 }

@@ -52,8 +52,20 @@ TEST_CASE("a damaged checkpoint is refused with the reason", "[sim][checkpoint]"
   const std::string cut = (dir / "cut.bin").string(), other = (dir / "other.bin").string();
   io::write_file_atomically(cut, [&](std::ostream& o) { o << bytes.substr(0, bytes.size() / 2); });
   io::write_file_atomically(other, [&](std::ostream& o) { o << "hello"; });
-  CHECK_THROWS_WITH(read_checkpoint(cut), Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(read_checkpoint(cut), Catch::Contains("damaged"));
   CHECK_THROWS_WITH(read_checkpoint(other), Catch::Contains("not a ballast checkpoint"));
+  // One flipped bit anywhere is caught by the checksum.
+  for (std::size_t at : {std::size_t{40}, bytes.size() / 3, bytes.size() - 20}) {
+    std::string flipped = bytes;
+    flipped[at] ^= 0x04;
+    const std::string path = (dir / "flipped.bin").string();
+    io::write_file_atomically(path, [&](std::ostream& o) { o << flipped; });
+    CHECK_THROWS_WITH(read_checkpoint(path), Catch::Contains("damaged"));
+  }
+  // A checkpoint written for one scene is refused by another.
+  write_checkpoint(sim.world(), good, "scene-a");
+  CHECK_NOTHROW(read_checkpoint(good, "scene-a"));
+  CHECK_THROWS_WITH(read_checkpoint(good, "scene-b"), Catch::Contains("belongs to another scene"));
   fs::remove_all(dir);
 }
 

@@ -2,38 +2,42 @@
 #include <cstdio>
 
 #include "../commands.h"
-#include "ballast/sim/run_scene.h"
+#include "ballast/output/scene_outputs.h"
+#include "ballast/sim/checkpoint.h"
+#include "ballast/sim/run/run_scene.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::cli {
 namespace {
 
 int run(Args& args) {
-  sim::RunOptions opt;
-  opt.out_dir = args.value_or("out", "");
-  opt.restart = args.value_or("restart", "");
+  const std::string out = args.value_or("out", "");
+  const std::string restart = args.value_or("restart", "");
   const long threads = args.integer("threads", 0);
-  const auto steps = args.value("steps");
-  opt.progress = !args.flag("quiet");
+  const auto steps_text = args.value("steps");
+  const bool progress = !args.flag("quiet");
   args.finish();
   if (args.positionals().size() != 1) throw CliError("expected one scene file (see --help)");
-  if (opt.out_dir.empty()) throw CliError("--out DIR is required");
+  if (out.empty()) throw CliError("--out DIR is required");
+  require_output_dir(out);
   if (threads < 0 || threads > 1024) throw CliError("--threads: expected a thread count from 0 (default) to 1024");
-  opt.threads = static_cast<int>(threads);
-  if (steps) {
-    opt.steps = parse_integer(*steps, "--steps");
-    if (opt.steps <= 0) throw CliError("--steps: expected a positive number of steps, got " + *steps);
+  std::int64_t steps = -1;
+  if (steps_text) {
+    steps = parse_integer(*steps_text, "--steps");
+    if (steps <= 0) throw CliError("--steps: expected a positive number of steps, got " + *steps_text);
   }
-  nlohmann::json summary;
+  sim::Scene scene = sim::read_scene(args.positionals()[0]);
+  if (threads > 0) scene.engine.threads = static_cast<int>(threads);
+  sim::World world = restart.empty() ? std::move(scene.world) : sim::read_checkpoint(restart, sim::scene_fingerprint(scene));
+  output::SceneOutputs outputs(scene, out, restart, progress);
   try {
-    summary = sim::run_scene(sim::read_scene(args.positionals()[0]), opt);
-  } catch (const sim::RunStopped& e) {
-    throw std::runtime_error(e.what());  // exit code 1: the run failed, its state is saved
-  } catch (const sim::SimError& e) {
-    throw CliError(e.what());  // exit code 2: the scene or a setting is wrong
+    sim::run_scene(scene, std::move(world), !restart.empty(), steps, {&outputs});
+  } catch (const sim::RunError& e) {
+    throw sim::RunError(std::string(e.what()) + " (state saved in " + out + "/checkpoint.bin)");
   }
+  const nlohmann::json& summary = outputs.summary();
   std::printf("%s: %lld particles, %lld steps in %.2f s (%.1f steps/s, %d threads), mean real contacts %.1f\n",
-              opt.out_dir.c_str(), static_cast<long long>(summary["particles"].get<long long>()),
+              out.c_str(), static_cast<long long>(summary["particles"].get<long long>()),
               static_cast<long long>(summary["steps"].get<long long>()), summary["wall_s"].get<double>(),
               summary["steps_per_s"].get<double>(), summary["threads"].get<int>(),
               summary["mean_real_contacts"].get<double>());
@@ -60,7 +64,9 @@ const Command kSimulate{
     "  checkpoint.bin  the final state; also every output.checkpoint_every steps and before any\n"
     "                  abnormal stop (NaN, energy blow-up)\n"
     "\n"
-    "  --restart CKPT  continue from a checkpoint (bit for bit the same as the uninterrupted run)\n"
+    "  --restart CKPT  continue from a checkpoint (bit for bit the same as the uninterrupted run); a\n"
+    "                  damaged checkpoint or one of another scene is refused; into the same DIR,\n"
+    "                  probes.csv keeps its rows up to the checkpoint's step and goes on from there\n"
     "  --threads N     OpenMP threads (default: the scene's engine.threads, else all cores); results\n"
     "                  do not depend on it\n"
     "  --steps N       run to N total steps instead of the scene's end condition\n"

@@ -2,11 +2,14 @@
 // shared between contacts, so no contact's update can leak into another's — the defect of Yade's
 // volumetric law, which keeps the shear force in the law object).
 #pragma once
+#include <array>
 #include <cstdint>
 
 #include "ballast/shape/types.h"
 
 namespace ballast::sim {
+
+inline constexpr int kContactLawSlots = 4;
 
 struct ContactState {
   Vec3 shear_N = Vec3::Zero();   // shear force on body b, in the tangent plane of `normal`
@@ -14,6 +17,9 @@ struct ContactState {
   double normal_force_N = 0.0;   // |F_n| of the last step (for the energy ledger)
   double normal_energy_J = 0.0;  // elastic energy stored by the normal force, integrated over approach
   int separating_plane = -1;     // temporal coherence hint for the overlap kernel
+  // The contact model's own per-contact state (mechanisms/contact_model.h assigns the slots: the
+  // elasto-plastic normal law keeps its plastic overlap volume, rolling resistance its torque).
+  std::array<double, kContactLawSlots> law_state{};
 };
 
 struct Contact {
@@ -25,6 +31,7 @@ struct Contact {
   double volume_m3 = 0.0;
   Vec3 point = Vec3::Zero();     // overlap centroid, where the force acts
   Vec3 force_on_b = Vec3::Zero();  // F_n n + F_s; a receives the opposite
+  Vec3 torque_on_b = Vec3::Zero();  // a pure torque besides the force's moment (rolling resistance); a gets -it
   bool sliding = false;
 };
 

@@ -4,9 +4,9 @@
 // Particle stress: σ = (1/V) Σ_contacts sym(f ⊗ (c − x)), f the contact force on the rock, c the
 // contact point, x the centroid. Sign convention: tension positive, so a squeezed rock has negative
 // principal stresses; σ_I ≥ σ_II ≥ σ_III algebraically. The criterion uses σ_vM (sign-free).
-// Strength (the seed's criterion, default): f_t = f_0 / r_eq with f_0 in Pa·m (Yade's `strength` is in
-// Pa·mm: f_0[Pa·m] = strength / 1000). Alternatives, each a separate criterion: Weibull-distributed
-// strength and Mohr–Coulomb (see CrushCriterion).
+// Strength: a StrengthLaw (mechanisms/strength_law.h) chosen by the config key `crush_criterion`:
+// the seed's f_t = f_0 / r_eq with f_0 in Pa·m (Yade's `strength` is in Pa·mm: f_0[Pa·m] = strength /
+// 1000) by default, or Weibull, Mohr–Coulomb or a size-effect exponent (sim/src/mechanisms/strength/).
 // Split: two planes through the centroid with normals (e_I ± e_III)/√2 (both contain e_II); the four
 // pieces keep mass and volume exactly, move with the parent's rigid-body velocity field (so linear and
 // angular momentum are conserved), and the parent's contacts are dropped and found again. Rocks whose
@@ -21,20 +21,12 @@
 
 namespace ballast::sim {
 
-enum class CrushCriterion { seed, weibull, mohr_coulomb };
+class StrengthLaw;
 
 struct CrushSettings {
-  CrushCriterion criterion = CrushCriterion::seed;
-  double f0_Pa_m = 7.5e4;        // seed: f_t = f0 / r_eq (Yade's strength 7.5e7 Pa·mm of the peer script)
-  double min_r_eq_m = 0.003;     // rocks smaller than this never split
-  int every = 1;                 // steps between checks
-  // Weibull: P_f = 1 − exp(−(V/V0)(σ_vM/σ0)^m); each rock draws its quantile u from its id and `seed`
-  // and breaks when P_f(σ_vM) ≥ u, i.e. when σ_vM ≥ σ0 ((V0/V) ln(1/(1−u)))^(1/m).
-  double weibull_sigma0_Pa = 5e6, weibull_V0_m3 = 1.4e-5, weibull_m = 3.0;
-  std::uint64_t seed = 1;
-  // Mohr–Coulomb in principal stresses (tension positive): breaks when
-  // (σ_I − σ_III)/2 ≥ c cos φ − (σ_I + σ_III)/2 sin φ, with a size-dependent cohesion c = c0 / r_eq.
-  double mc_c0_Pa_m = 3e4, mc_phi_deg = 30.0;
+  std::shared_ptr<const StrengthLaw> strength;  // null: the seed's law with f_0 = 7.5e4 Pa·m
+  double min_r_eq_m = 0.003;  // rocks smaller than this never split
+  int every = 1;              // steps between checks
 };
 
 struct BreakEvent {
@@ -60,6 +52,5 @@ class CrushingStage;
 // "crushing": inserted before "integrate". Its events are kept in order of occurrence.
 std::unique_ptr<Stage> make_crushing(const CrushSettings& settings, std::vector<BreakEvent>* events);
 void validate(const CrushSettings& s);
-const char* to_string(CrushCriterion c);
 
 }  // namespace ballast::sim

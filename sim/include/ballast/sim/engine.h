@@ -80,6 +80,7 @@ class Simulation {
   int real_contacts() const;
   // Messages about adapted/unsafe time steps (one line each), collected for the run's summary.
   std::vector<std::string>& notices() { return notices_; }
+  const std::vector<std::string>& notices() const { return notices_; }
   // Every pipeline stage asks for a rebuild of the contact list through this.
   void request_contact_rebuild() { ++world_.topology_version; }
   // The next step estimates contact areas and checks the critical time step (e.g. after a break:

@@ -5,7 +5,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <optional>
+
+#include "ballast/sim/config/schema.h"
 #include "ballast/sim/engine.h"
+#include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/walls.h"
 
 namespace ballast::sim {
@@ -30,12 +34,19 @@ struct Scene {
   EngineSettings engine;
   EndCondition end;
   OutputSettings output;
+  MechanismSettings mechanisms;       // [mechanisms]: normal law, rolling, crushing (off by default)
   double max_initial_overlap = 0.01;  // of the smaller body's volume; beyond it the scene is refused
   nlohmann::json echo;                 // every setting used, with units
 };
 
-// Reads and validates a scene. Errors: SimError "<file>:<line>: <key>: <what was expected>".
+// Reads and validates a scene. Errors: InputError "<file>:<line>: <key>: <what was expected>".
 Scene read_scene(const std::string& path);
+
+// The keys of a scene's [engine], [run], [output] and [mechanisms] tables (docs/config.md).
+config::Schema engine_schema(EngineSettings& s, std::optional<double>& dt, std::string& on_unstable);
+config::Schema run_schema(EndCondition& e, double& max_initial_overlap);
+config::Schema output_schema(OutputSettings& o);
+config::Schema scene_mechanisms_schema(MechanismSettings& m);
 
 // Builds the bodies of a pack or shape file into `world` (world coordinates kept): Yade
 // textPolyhedra (.txt), native .shapes.json, .off/.obj/.stl. Returns how many were added.

@@ -1,5 +1,9 @@
-// Every failure of the simulator (bad scene, impossible setting, unstable run) is a SimError whose
-// message names what was wrong, where (file, key, line, body) and what was expected, in one line.
+// Errors of the simulator. Every message names what was wrong, where (file, key, line, body) and what
+// was expected, in one line. Two kinds, so that a caller never sorts them by message text:
+//   InputError  the input cannot be run: a bad scene or config, an impossible setting, a target the
+//               sample cannot reach (the command line exits 2);
+//   RunError    a run that started and then failed: non-finite state, energy blow-up, an unstable step
+//               under `on_unstable = stop`; the state before the failing step has been kept (exit 1).
 #pragma once
 #include <stdexcept>
 
@@ -10,9 +14,12 @@ class SimError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A run that started and then had to stop (NaN, energy blow-up, unstable step under `stop`); the
-// state before the failing step has been saved. Input errors are plain SimErrors.
-class RunStopped : public SimError {
+class InputError : public SimError {
+ public:
+  using SimError::SimError;
+};
+
+class RunError : public SimError {
  public:
   using SimError::SimError;
 };

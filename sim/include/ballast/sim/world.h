@@ -9,6 +9,7 @@
 #include "ballast/sim/body.h"
 #include "ballast/sim/contact.h"
 #include "ballast/sim/material.h"
+#include "ballast/sim/mechanisms/contact_model.h"
 
 namespace ballast::sim {
 
@@ -24,10 +25,13 @@ struct EnergyLedger {
   double friction_J = 0.0;        // dissipated by Coulomb sliding, cumulative
   double driven_work_J = 0.0;     // done on the bodies by driven bodies, cumulative
   double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
+  double plastic_J = 0.0;         // dissipated by a plastic normal law, cumulative
+  double rolling_elastic_J = 0.0; // stored by rolling resistance in current contacts
   double initial_total_J = 0.0;   // total at step 0
   double potential_max_J = -std::numeric_limits<double>::infinity();  // highest potential seen (bodies added later raise it)
   double total() const {
-    return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J;
+    return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J +
+           plastic_J + rolling_elastic_J;
   }
   double residual() const;
 };
@@ -35,6 +39,8 @@ struct EnergyLedger {
 class World {
  public:
   MaterialTable materials;
+  // The contact model (normal law, rolling resistance) every contact of this world uses.
+  ContactModel contact_model = ContactModel::elastic();
   std::vector<Body> bodies;
   std::vector<Placement> placements;  // parallel to bodies
   std::vector<Contact> contacts;      // candidate pairs, sorted by (a, b)

@@ -1,15 +1,21 @@
 // The Hummel compression test (seed; docs/hummel.md): a decagonal steel tube of triangular facets on
 // a base, filled with rocks by gravitational deposition in rounds, trimmed at the sample height,
-// then loaded by a decagonal plate at constant speed to a peak force and unloaded to zero force,
-// with crushing on. Every open parameter of the seed is a setting with a default, written into the
-// results.
+// then loaded by a decagonal plate through a press program (plate controller) to each peak force and
+// unloaded to zero force, with crushing on. Every open parameter of the seed is a setting with a
+// default, echoed into the results. The functions return their results in memory; files, plots and
+// reports are written by the command line's output layer (tools/output/).
 #pragma once
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ballast/shape/io/shape_set.h"
-#include "ballast/sim/crushing.h"
+#include "ballast/sim/config/schema.h"
+#include "ballast/sim/material.h"
+#include "ballast/sim/mechanisms/catalogue.h"
+#include "ballast/sim/scenarios/load_test.h"
+#include "ballast/sim/scenarios/psd.h"
 
 namespace ballast::sim {
 
@@ -31,37 +37,69 @@ struct HummelSettings {
   // While the tube is filled every contact has this friction angle and at most this stiffness (per
   // material, in series as always); the trimmed pack then settles again with the real materials.
   // Low friction gives a denser pack, as tapping a real sample does, and the softer contacts allow a
-  // longer time step while filling (figures: docs/hummel.md).
+  // longer time step while filling (figures: docs/hummel.md). The pack is prepared with the elastic
+  // normal law and without crushing: the mechanisms act from the loading on.
   double deposit_friction_deg = 10.0;
   double deposit_kv_N_m3 = 1e10;
   std::uint64_t seed = 1;               // rock order and rotations
-  // Loading.
+  // Loading: the press program (control/plate_controller.h) for each peak force.
   double plate_speed_m_s = 0.2;
   double load_damping = 0.8;
   std::vector<double> peak_forces_N = {30e3};  // the peer script's Fmax
-  bool crushing = true;
-  CrushSettings crush;
-  // Materials (SI; pairs in series as Yade): rock and steel.
+  double hold_s = 0.0;                  // hold each peak force this long before unloading
+  int cycles = 0;                       // unload-reload cycles between cycle_low_fraction x peak and the peak
+  double cycle_low_fraction = 0.1;
+  double frame_stiffness_N_m = 0.0;     // press frame and platen compliance in series with the plate (0: rigid)
+  MechanismSettings mechanisms = [] {
+    MechanismSettings m;
+    m.crushing = true;
+    return m;
+  }();
+  // Materials (SI; pairs in series as Yade): rock and steel, and optionally an explicit rock–steel
+  // pair law (wall and plate contacts) instead of the series rule.
   Material rock{"rock", 2700.0, 2e11, 4e5, 30.96, true};
   Material steel{"steel", 7850.0, 2e11, 4e5, 30.96, false};
+  std::optional<double> rock_steel_kv_N_m3, rock_steel_ks_N_m, rock_steel_friction_deg;
   double dt_safety = 0.5;
   int record_every = 20;
-  bool vtk = true;
 };
 
 void validate(const HummelSettings& s);
+// Every setting with its value, units in the key names, mechanisms as chosen (summary.json).
 nlohmann::json to_json(const HummelSettings& s);
+// The keys of a [hummel] config table, bound to `s` (docs/config.md).
+config::Schema hummel_schema(HummelSettings& s);
+// Reads the [hummel] table of a TOML file into `s` (InputError "file:line: hummel.key: ...").
+void read_hummel_config(const std::string& path, HummelSettings& s);
 
-// Fills the tube with `rocks` (cycled as needed; each with a uniform random rotation), deposits,
-// trims and settles; writes DIR/pack.shapes.json and DIR/pack.txt (Yade textPolyhedra); returns the
-// filled pack (rocks in world coordinates) and a summary of the filling.
-io::ShapeSet fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const std::string& dir,
-                         nlohmann::json* summary);
+struct HummelPack {
+  io::ShapeSet pack;       // rocks in world coordinates, exactly as a .shapes.json of them reads back
+  nlohmann::json filling;  // rounds, rocks placed and kept, porosity, steps, time steps, wall time
+};
 
-// Loads a filled pack to each peak force in turn (each from the same filled pack) and writes, per
-// peak, DIR/peak_<kN>kN/{force_displacement.csv, psd.csv, events.csv, summary.json, vtk/}, and
-// DIR/report.html over all of them. Returns the summary of the series.
-nlohmann::json load_hummel(const io::ShapeSet& pack, const HummelSettings& s, const std::string& dir,
-                           const nlohmann::json& fill_summary);
+// Fills the tube with `rocks` (cycled as needed; each with a uniform random rotation from s.seed),
+// deposits, trims and settles.
+HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers = {});
+
+struct HummelPeakResult {
+  double peak_target_N = 0.0;
+  LoadTestResult test;
+  Psd psd_before, psd_after;
+  int rocks_before = 0, rocks_after = 0;
+  double mass_before_kg = 0.0, mass_after_kg = 0.0;
+};
+
+struct HummelResult {
+  std::vector<HummelPeakResult> peaks;  // in the order of s.peak_forces_N
+};
+
+// Loads the filled pack to each peak force in turn, each from the same filled pack. Throws InputError
+// when a peak cannot be reached before the plate meets the base.
+HummelResult run_hummel(const io::ShapeSet& pack, const HummelSettings& s, const Observers& observers = {});
+
+// The world of the test: the tube and base of steel, the pack of rock, and the plate 1 mm above the
+// highest rock (returned id), with the settings' materials, pair law and contact model.
+World hummel_world(const io::ShapeSet& pack, const HummelSettings& s, std::int64_t* plate_id);
+EngineSettings hummel_engine(const HummelSettings& s, double damping);
 
 }  // namespace ballast::sim

@@ -12,29 +12,26 @@
 
 namespace ballast::sim {
 
-// One finished run of load_hummel: where it wrote its peak_<F>kN/ directories and what it returned.
-struct HummelRunRecord {
-  std::string label;  // "seed 1", "seed 1 at 0.05 m/s"
-  std::string dir;  // relative to the series' directory
+// One finished run of run_hummel in a series.
+struct HummelRun {
+  std::string label;  // "seed 1", "seed 1 at half speed"
+  std::string dir;    // where its files go, relative to the series' directory
   std::uint64_t seed = 0;
   double plate_speed_m_s = 0.0;
-  nlohmann::json summary;  // load_hummel's return value
+  HummelResult result;
 };
 
-// How curves are compared. Displacement is measured from the seating load (the force first
-// reaching seating_fraction of the peak), so that the free travel above packs of different heights
-// does not count as scatter; forces are compared on the loading branch at `points` displacements
-// from 0 to the smallest loading range of the runs compared.
+// How curves are compared: travel from the seating load (the force first reaching seating_fraction
+// of the peak), forces on the loading branch at `points` travels from 0 to the shortest branch.
 struct CurveComparison {
   double seating_fraction = 0.01;
   int points = 100;
 };
 
-// Reads every run's force_displacement.csv, psd.csv and summary, and writes DIR/summary.json and
-// DIR/report.html over the series: per peak force, every seed's curve, mean and spread of the
-// results, the RMS force difference between pairs of seeds and, when `speed_check` is given, between
-// it and the run of the same seed. Needs at least two seeds. Returns the summary.
-nlohmann::json write_hummel_series(const std::vector<HummelRunRecord>& seeds, const HummelRunRecord* speed_check,
-                                   const HummelSettings& s, const std::string& dir, const CurveComparison& cmp = {});
+// The series' figures per peak force: mean and spread of the results over the seeds, the RMS force
+// difference between pairs of seeds and, with a speed check, between it and the run of its seed.
+// Needs at least two seeds. Returns {"comparison": ..., "runs": [...], "peaks": [...]}.
+nlohmann::json compare_hummel_series(const std::vector<HummelRun>& seeds, const HummelRun* speed_check,
+                                     const HummelSettings& s, const CurveComparison& cmp = {});
 
 }  // namespace ballast::sim

@@ -1,0 +1,49 @@
+// Driving a plate through a test program and recording the curve: the loop that the Hummel test and
+// the single-rock crush test share. The plate controller (control/plate_controller.h) moves the
+// plate; the curve is sampled every `record_every` steps; every break is recorded with the plate's
+// travel and force.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "ballast/sim/scenarios/observer.h"
+
+namespace ballast::sim {
+
+struct LoadTestOptions {
+  int record_every = 20;             // steps between curve samples
+  bool sample_after_breaks = false;  // also a sample right after each break (the crush test's detail)
+  // While loading, the plate's centre may not go below this height (m): the target cannot be reached.
+  double min_plate_z_m = -std::numeric_limits<double>::infinity();
+  std::int64_t max_steps = 0;        // 0: no limit; else a RunError beyond it
+};
+
+struct LoadTestResult {
+  std::vector<CurveSample> curve;
+  std::vector<BreakRecord> breaks;
+  double peak_force_N = 0.0;
+  double max_plate_m = 0.0, max_crosshead_m = 0.0;
+  double final_plate_m = 0.0, final_crosshead_m = 0.0;  // where the program ended (the permanent set)
+  double loading_work_J = 0.0, unloading_work_J = 0.0;  // ∫ F d(plate travel) while loading or holding / unloading
+  std::int64_t steps = 0;  // the world's step count at the end
+  double dt_s = 0.0;       // the time step at the end
+  double wall_s = 0.0;
+  std::vector<std::string> notices;
+  bool stopped = false;    // an observer ended it early
+};
+
+// Runs `sim` with the plate (body id `plate_id`, driven) under `controller` until the program ends.
+// `events` is the crushing stage's event list (may be null without crushing). Throws InputError when
+// the plate goes below options.min_plate_z_m while loading (the target is out of reach; the message
+// names `target_text`), RunError past max_steps or when the simulation fails.
+LoadTestResult run_load_test(Simulation& sim, std::int64_t plate_id, PlateController& controller,
+                             const std::vector<BreakEvent>* events, const LoadTestOptions& options,
+                             const Observers& observers, const std::string& target_text = "the target");
+
+// The normal stiffness of the body's current contacts, Σ k_v A (N/m), from the last time-step check's
+// contact patches (0 when none were measured).
+double contact_stiffness_N_m(const World& w, int body);
+
+}  // namespace ballast::sim

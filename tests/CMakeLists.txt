@@ -26,7 +26,9 @@ if(SIM_TESTS AND TARGET ballast::sim)
   # The folders mirror sim/src/; shared fixtures stay at the top of tests/sim/ and tests/libshape/.
   target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
   target_compile_definitions(test_sim PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
-                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              BALLAST_CLI="$<TARGET_FILE:ballast>")
+  add_dependencies(test_sim ballast)  # the in-memory path is compared with the command line's files
   ballast_target_defaults(test_sim)
   # Passive OpenMP waiting: with two tests sharing the cores, spinning threads slow each other tenfold.
   catch_discover_tests(test_sim PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

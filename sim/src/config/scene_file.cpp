@@ -143,11 +143,6 @@ Scene read_scene(const std::string& path) {
     const config::Schema schema = scene_mechanisms_schema(sc.mechanisms);
     schema.read(t);
     t.finish("docs/config.md");
-    try {
-      validate(sc.mechanisms);
-    } catch (const InputError& err) {
-      t.fail(nullptr, "mechanisms", err.what());
-    }
     echo["mechanisms"] = to_json(sc.mechanisms);
   }
 

@@ -260,12 +260,23 @@ Schema& Schema::mechanisms(MechanismSettings* m, bool crushing_key) {
     keys_.back().echoed = false;
   }
   groups_.push_back({"mechanisms", [m] { return to_json(*m); }});
+  checks_.push_back([m](CheckedTable& t) {
+    // A parameter given for a mechanism that is not chosen: an error at that key's line.
+    try {
+      validate(*m);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      const std::string key = what.substr(0, what.find(':'));
+      t.fail(t.has(key) ? t.node(key) : nullptr, key, what.substr(std::min(what.size(), key.size() + 2)));
+    }
+  });
   return *this;
 }
 
 void Schema::read(CheckedTable& t) const {
   for (const Key& k : keys_)
     if (const toml::node* n = t.node(k.name)) k.read(t, n);
+  for (const auto& check : checks_) check(t);
 }
 
 void Schema::set(const std::string& key, double value) const {
@@ -299,7 +310,16 @@ std::vector<Schema::KeyDoc> Schema::docs() const {
   std::vector<KeyDoc> out;
   for (const Key& k : keys_) {
     const nlohmann::json v = k.echo();
-    std::string def = v.is_null() ? "(unset)" : v.dump();
+    std::string def;
+    if (v.is_null())
+      def = "(unset)";
+    else if (v.is_number_float())
+      def = num(v.get<double>());
+    else if (v.is_array() && !v.empty() && v[0].is_number()) {
+      for (const auto& x : v) def += (def.empty() ? "[" : ", ") + num(x.get<double>());
+      def += "]";
+    } else
+      def = v.dump();
     out.push_back({k.name, k.type, def, k.unit, k.numeric || k.type == "list of numbers" ? k.range.text() : "", k.doc});
   }
   return out;

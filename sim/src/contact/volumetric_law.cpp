@@ -69,17 +69,23 @@ class VolumetricLaw final : public Stage {
     const int nc = static_cast<int>(w.contacts.size());
     const bool ordered = static_cast<int>(w.contact_order.size()) == nc;
     friction_.assign(nc, 0.0);
+    placed_.assign(nc, 0.0);
     const bool plastic = w.contact_model.normal->plastic();
     if (plastic) plastic_.assign(nc, 0.0);
     if (areas) w.contact_patches.assign(nc, ContactPatch{});
 #pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
     for (int k = 0; k < nc; ++k) {
       const int c = ordered ? w.contact_order[k] : k;
-      friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr, plastic ? &plastic_[c] : nullptr);
+      friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr, plastic ? &plastic_[c] : nullptr,
+                            &placed_[c]);
     }
-    double dissipated = 0.0;
-    for (double f : friction_) dissipated += f;  // fixed order
+    double dissipated = 0.0, placed = 0.0;
+    for (int c = 0; c < nc; ++c) {  // fixed order
+      dissipated += friction_[c];
+      placed += placed_[c];
+    }
     w.energy.friction_J += dissipated;
+    w.energy.placed_J += placed;
     if (plastic) {
       double lost = 0.0;
       for (double f : plastic_) lost += f;
@@ -105,7 +111,7 @@ class VolumetricLaw final : public Stage {
 
   // Returns the energy dissipated by sliding (and rolling) in this step (J); a plastic normal law's
   // dissipation is added to *plastic.
-  static double update(World& w, Contact& c, double dt, ContactPatch* patch, double* plastic) {
+  static double update(World& w, Contact& c, double dt, ContactPatch* patch, double* plastic, double* placed) {
     const Body &A = w.bodies[c.a], &B = w.bodies[c.b];
     const Placement &PA = w.placements[c.a], &PB = w.placements[c.b];
     if (!PA.bounds.overlaps(PB.bounds)) {
@@ -164,6 +170,7 @@ class VolumetricLaw final : public Stage {
       s.normal_energy_J = measured.area_m2 > 0.0 ? 0.5 * fn * ov.volume / measured.area_m2 : 0.0;
       const double kept = model.normal->stored_fraction_when_fresh();
       if (kept != 1.0) s.normal_energy_J *= kept;
+      *placed = s.normal_energy_J;
     } else {
       const double work = 0.5 * (s.normal_force_N + fn) * approach;
       if (normal.dissipated_fraction > 0.0) {
@@ -197,7 +204,7 @@ class VolumetricLaw final : public Stage {
     return dissipated;
   }
 
-  std::vector<double> friction_, plastic_;
+  std::vector<double> friction_, plastic_, placed_;
 };
 
 }  // namespace

@@ -98,7 +98,7 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
     o.pod(w.next_id);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
-                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J})
+                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J, e.placed_J})
       o.pod(x);
     // Materials, then explicit pair laws.
     o.pod<std::uint64_t>(w.materials.size());
@@ -218,7 +218,7 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,
                     &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J, &e.plastic_J,
-                    &e.rolling_elastic_J})
+                    &e.rolling_elastic_J, &e.placed_J})
     *x = in.pod<double>();
   const auto nm = in.count(1 << 16);
   for (std::uint64_t i = 0; i < nm; ++i) {

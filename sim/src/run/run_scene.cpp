@@ -125,6 +125,7 @@ nlohmann::json scene_summary(const Simulation& sim, const SceneRun& run, std::in
                    {"friction_dissipated", e.friction_J},
                    {"plastic_dissipated", e.plastic_J},
                    {"work_by_driven_bodies", e.driven_work_J},
+                   {"placed_overlaps", e.placed_J},
                    {"initial_total", e.initial_total_J},
                    {"balance_residual_relative", e.residual()}};
   s["notices"] = sim.notices();

@@ -14,8 +14,9 @@
 namespace ballast::sim {
 
 // Running energy account (J). Stored energies are values now; the others accumulate from the start.
-// Balance: kinetic + potential + normal + shear + damped + friction - work_driven - work_gravity_ref
-// stays constant up to the integration error; `residual()` is the drift relative to the largest term.
+// Balance: kinetic + potential + normal + shear + rolling + damped + friction + plastic + removed
+// - work_driven - placed stays constant up to the integration error; `residual()` is the drift
+// relative to the largest term.
 struct EnergyLedger {
   double kinetic_J = 0.0;         // translational + rotational, dynamic bodies
   double potential_J = 0.0;       // gravity, -m g·x summed (reference: the origin)
@@ -27,11 +28,15 @@ struct EnergyLedger {
   double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
   double plastic_J = 0.0;         // dissipated by a plastic normal law, cumulative
   double rolling_elastic_J = 0.0; // stored by rolling resistance in current contacts
+  // Energy given to contacts found already overlapping (placed or broken into each other, or a first
+  // step's penetration: k_v V² / 2A), cumulative: it enters the balance like work put in, so that a
+  // pack placed with overlaps does not count as energy created.
+  double placed_J = 0.0;
   double initial_total_J = 0.0;   // total at step 0
   double potential_max_J = -std::numeric_limits<double>::infinity();  // highest potential seen (bodies added later raise it)
   double total() const {
     return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J +
-           plastic_J + rolling_elastic_J;
+           plastic_J + rolling_elastic_J - placed_J;
   }
   double residual() const;
 };

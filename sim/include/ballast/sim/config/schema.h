@@ -81,6 +81,7 @@ class Schema {
   std::string table_;
   std::vector<Key> keys_;
   std::vector<std::pair<std::string, std::function<nlohmann::json()>>> groups_;  // echoed as one block
+  std::vector<std::function<void(CheckedTable&)>> checks_;  // after reading: checks across keys
 };
 
 // The reference text of several schemas (docs/config.md): one section per schema, one row per key.

@@ -1,0 +1,114 @@
+// The Hummel test as functions: filling and loading in memory, and the command line giving the same
+// numbers as the in-memory path.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ballast/shape/generate/generator.h"
+#include "ballast/shape/io/shape_set.h"
+#include "ballast/sim/scenarios/hummel.h"
+
+using namespace ballast;
+using namespace ballast::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+// The small device of the command-line tests: a 60 mm sample of 60 rocks, loaded to 10 kN.
+HummelSettings small() {
+  HummelSettings s;
+  s.sample_height_m = 0.06;
+  s.tube_height_m = 0.4;
+  s.fill_height_m = 0.15;
+  s.peak_forces_N = {10e3};
+  return s;
+}
+
+std::vector<ConvexPolyhedron> rocks(std::uint64_t seed) {
+  generate::GeneratorSettings g;
+  g.count = 60;
+  g.seed = seed;
+  std::vector<ConvexPolyhedron> out;
+  for (auto& r : generate::generate_rocks(g)) out.push_back(std::move(r.shape));
+  return out;
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("Hummel: a pack filled in memory, loaded to its peak and back, reproducible", "[sim][hummel][slow]") {
+  const HummelSettings s = small();
+  const HummelPack a = fill_hummel(rocks(1), s);
+  REQUIRE(a.pack.shapes.size() > 20);
+  CHECK(a.filling["rocks_in_sample"] == a.pack.shapes.size());
+  // The pack is the one a file of it reads back: the same seed fills the same pack, bit for bit.
+  const HummelPack b = fill_hummel(rocks(1), s);
+  REQUIRE(b.pack.shapes.size() == a.pack.shapes.size());
+  for (size_t i = 0; i < a.pack.shapes.size(); ++i) CHECK(a.pack.shapes[i].shape.vertices() == b.pack.shapes[i].shape.vertices());
+  const HummelResult r = run_hummel(a.pack, s);
+  REQUIRE(r.peaks.size() == 1);
+  const HummelPeakResult& p = r.peaks.front();
+  CHECK(p.test.peak_force_N >= 10e3);
+  CHECK(p.test.curve.front().phase == Phase::load);
+  CHECK(p.test.curve.back().phase == Phase::unload);
+  CHECK(p.test.curve.back().force_N < 0.01 * 10e3);
+  CHECK(p.test.final_plate_m > 0.0);
+  CHECK(p.test.final_plate_m < p.test.max_plate_m);
+  CHECK(p.mass_after_kg == Approx(p.mass_before_kg).epsilon(1e-12));
+  CHECK(p.rocks_after == p.rocks_before + 3 * static_cast<int>(p.test.breaks.size()));
+  CHECK(p.psd_before.passing_percent.back() == 100.0);
+  for (size_t i = 0; i < p.psd_before.sieve_mm.size(); ++i)
+    CHECK(p.psd_after.passing_percent[i] >= p.psd_before.passing_percent[i] - 1e-9);
+  // A rigid frame: the crosshead travels with the plate.
+  for (const CurveSample& c : p.test.curve) CHECK(c.crosshead_m == c.plate_m);
+
+  // The command line, on the same pack, writes the same numbers (to the 10 digits it prints).
+  const fs::path dir = fs::temp_directory_path() / ("ballast_hummel_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  io::write_shape_set(a.pack, (dir / "pack.shapes.json").string());
+  std::ofstream(dir / "small.toml") << "[hummel]\nsample_height_m = 0.06\ntube_height_m = 0.4\nfill_height_m = 0.15\n";
+  const std::string cmd = std::string(BALLAST_CLI) + " hummel --config " + (dir / "small.toml").string() + " --pack " +
+                          (dir / "pack.shapes.json").string() + " --peak-force 10kN --no-vtk --out " + (dir / "out").string() +
+                          " > " + (dir / "log").string() + " 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const auto rows = read_csv(dir / "out" / "peak_10kN" / "force_displacement.csv");
+  REQUIRE(rows.size() == p.test.curve.size() + 1);
+  CHECK(rows[0] == std::vector<std::string>{"time_s", "plate_displacement_m", "crosshead_displacement_m", "force_N", "phase", "breaks"});
+  for (size_t i = 0; i < p.test.curve.size(); ++i) {
+    const CurveSample& c = p.test.curve[i];
+    const auto& row = rows[i + 1];
+    CHECK(std::stod(row[0]) == Approx(c.time_s).epsilon(1e-9));
+    CHECK(std::stod(row[1]) == Approx(c.plate_m).epsilon(1e-9).margin(1e-15));
+    CHECK(std::stod(row[3]) == Approx(c.force_N).epsilon(1e-9).margin(1e-9));
+    CHECK(row[4] == to_string(c.phase));
+    CHECK(std::stoi(row[5]) == c.breaks);
+  }
+  const auto events = read_csv(dir / "out" / "peak_10kN" / "events.csv");
+  CHECK(events.size() == p.test.breaks.size() + 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("Hummel: a peak the sample cannot reach is an input error, not a run failure", "[sim][hummel]") {
+  HummelSettings s = small();
+  s.rock.kv_N_m3 = 1e6;
+  s.mechanisms.crushing = false;
+  s.max_fill_rounds = 1;
+  s.fill_height_m = 0.02;
+  const HummelPack pack = fill_hummel(rocks(2), s);
+  CHECK_THROWS_WITH(run_hummel(pack.pack, s), Catch::Contains("cannot be reached before the plate meets the base"));
+}

@@ -29,6 +29,12 @@ Scratch& scratch() {
   return s;
 }
 
+// Ties: directions within kTie radians, and supports within kTie times the edge between them, are
+// equal. Exactly symmetric shapes (boxes, cubes, prisms, fragments cut from them) are made of ties
+// that rounding breaks at random, at 1e-16 to 1e-13 relative; a generic rock has no such near-ties,
+// so this changes nothing there.
+constexpr double kTie = 1e-9;
+
 double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
@@ -61,7 +67,7 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
     throw GeometryError("sieve size: needs at least 4 faces, got " + std::to_string(unit_normals.size()));
   // Step 1a: face against vertex. The width along each face normal; the vertex of least support
   // (the face's antipode) starts the walks of step 1b.
-  double best = std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity(), widest = 0.0;
   Vec3 axis = Vec3::UnitZ();
   Scratch& w = scratch();
   std::vector<int>& antipode = w.antipode;
@@ -75,6 +81,7 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
       hi = std::max(hi, s);
     }
     if (hi - lo < best) best = hi - lo, axis = n;
+    widest = std::max(widest, hi - lo);
   }
   // Step 1b: edge against edge. The Gauss image of edge e is the great arc of directions from the
   // normal A of one of its faces to the normal B of the other; along it e is the far support. Walk
@@ -93,19 +100,20 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
     for (const Edge& e : edges) adj[fill[e.a]++] = e.b, adj[fill[e.b]++] = e.a;
   }
   // Position along an arc from A of the direction with components (x, y) = (c·A, c·A_perp), c of
-  // any length: the "diamond angle", monotone in the true angle on [0, 2 pi) and free of sqrt and
-  // atan2, which would dominate the walk.
+  // any length: a signed "diamond angle", monotone in the true angle on (-pi, pi] and free of sqrt
+  // and atan2, which would dominate the walk. Signed, so that a crossing a rounding error before A
+  // (a tie at A, as on every face with a parallel opposite face) is just below 0, where the tie
+  // test of the walk sees it.
   auto position = [](double x, double y) {
-    const double r = x / (std::abs(x) + std::abs(y));
-    // y + 0.0 turns -0 into +0: a direction exactly at A (a tie in support, as on a box) is at 0, not 4.
-    return 2.0 - std::copysign(1.0 + r, y + 0.0);  // 1 - r for y >= 0, 3 + r below: branch-free
+    return std::copysign(1.0 - x / (std::abs(x) + std::abs(y)), y);  // branch-free
   };
   // Each antipodal pair is crossed twice, at c on one edge's arc and at -c on the other's, so only
   // the part of every arc with c_z >= 0 is walked (from an endpoint in that half-space), halving
-  // the work. A minor arc meets the plane z = 0 at most once, so that part is one piece.
+  // the work. A minor arc meets the plane z = 0 at most once, so that part is one piece. A pair at
+  // c_z = 0 up to rounding is walked on both arcs rather than risk neither.
   for (const Edge& e : edges) {
-    const bool from_f1 = unit_normals[e.f1].z() >= 0.0;
-    if (!from_f1 && unit_normals[e.f2].z() < 0.0) continue;  // all of this arc has c_z < 0
+    const bool from_f1 = unit_normals[e.f1].z() >= -kTie;
+    if (!from_f1 && unit_normals[e.f2].z() < -kTie) continue;  // all of this arc has c_z < 0
     const Vec3& A = unit_normals[from_f1 ? e.f1 : e.f2];
     const Vec3& B = unit_normals[from_f1 ? e.f2 : e.f1];
     const Vec3 arc = A.cross(B);                 // the arc's pole (not normalised: only directions matter)
@@ -113,27 +121,55 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
     const Vec3 A_perp = arc.cross(A);            // tangent at A, toward B
     const double perp_scale = 1.0 / arc.norm();  // A_perp has length |arc|
     const double end = position(A.dot(B), A_perp.dot(B) * perp_scale);
+    // The direction on the arc where neighbour `to`'s support overtakes `from`'s is c ⟂ (x_to -
+    // x_from), at `position` p. A crossing up to kTie before `here` is a tie there (on a face
+    // normal, where all of that face's vertices tie) that rounding put behind: `to` is the lower
+    // one from here on, so it is taken.
+    auto crossing = [&](int from, int to) {
+      const Vec3 c = arc.cross(points[to] - points[from]);
+      return position(c.dot(A), c.dot(A_perp) * perp_scale);
+    };
+    // An edge along the pole (the far copy of e on a box or a prism) keeps its ends tied along the
+    // whole arc: its "crossing" is rounding noise. The width against such an edge is concave along
+    // the arc, least at its ends, which are face normals (step 1a); and where the walk must leave
+    // the edge it can from either end, at a face normal (a tie). Checked on the chosen step only
+    // (rarely true), not on every neighbour.
+    const double tie2_arc2 = kTie * kTie * arc.squaredNorm();
+    auto along_pole = [&](const Vec3& c, const Vec3& d) { return c.squaredNorm() <= tie2_arc2 * d.squaredNorm(); };
     double here = 0.0;
     int v = antipode[from_f1 ? e.f1 : e.f2];
     for (size_t step = 0; step < points.size(); ++step) {
       int next = -1;
       double next_pos = std::numeric_limits<double>::infinity();
       for (int k = adj_start[v]; k < adj_start[v + 1]; ++k) {
-        // The direction on the arc where neighbour w's support overtakes v's: c ⟂ (x_w - x_v).
-        const Vec3 c = arc.cross(points[adj[k]] - points[v]);
-        const double x = c.dot(A), y = c.dot(A_perp) * perp_scale;
-        const double pos = position(x, y);  // NaN (never taken) if v-w is parallel to the pole
-        const bool take = (pos >= here) & (pos < next_pos);
+        const double pos = crossing(v, adj[k]);
+        const bool take = (pos >= here - kTie) & (pos < next_pos);
         next = take ? adj[k] : next;
         next_pos = take ? pos : next_pos;
       }
-      if (next < 0 || next_pos > end) break;
-      const Vec3 next_dir = arc.cross(points[next] - points[v]);
-      if (next_dir.z() < 0.0) break;
-      const Vec3 c = next_dir.normalized();
-      const double width = c.dot(points[e.a] - points[v]);
-      if (width < best) best = width, axis = c;
-      v = next, here = next_pos;
+      if (next < 0) break;
+      Vec3 c = arc.cross(points[next] - points[v]);
+      if (along_pole(c, points[next] - points[v])) {  // rare: choose again without such edges
+        next = -1;
+        next_pos = std::numeric_limits<double>::infinity();
+        for (int k = adj_start[v]; k < adj_start[v + 1]; ++k) {
+          const double pos = crossing(v, adj[k]);
+          const Vec3 d = points[adj[k]] - points[v];
+          if (pos >= here - kTie && pos < next_pos && !along_pole(arc.cross(d), d)) next = adj[k], next_pos = pos;
+        }
+        if (next < 0) break;
+        c = arc.cross(points[next] - points[v]);
+      }
+      if (next_pos > end) break;
+      c.normalize();
+      if (c.z() < -kTie) break;
+      // A tie step (at `here`, up to kTie) is not a crossing: several vertices tie only on a face
+      // normal, whose width step 1a has; and there c is noise enough to understate it.
+      if (next_pos > here + kTie) {
+        const double width = c.dot(points[e.a] - points[v]);
+        if (width < best) best = width, axis = c;
+      }
+      v = next, here = std::max(here, next_pos);
     }
   }
   // Step 2: exact minimal width of the outline projected on the plane perpendicular to `axis`.
@@ -143,11 +179,16 @@ SieveBox box_from(std::span<const Vec3> points, std::span<const Vec3> unit_norma
   for (const Vec3& p : points) projected.emplace_back(u.dot(p), v.dot(p));
   std::vector<Vec2>& h = w.hull;
   hull_2d(projected, h);
+  // Vertices that project onto one point (the ends of every edge along the axis, as on a box) leave
+  // hull edges of rounding length whose direction is noise, and the hull's convexity there too: the
+  // width measured from such an edge can be less than the outline's. Edges shorter than kTie times
+  // the rock are skipped; the least width moves by at most twice their length.
+  const double shortest = kTie * widest;
   double width2 = std::numeric_limits<double>::infinity(), length2 = 0.0;
   for (size_t i = 0; i < h.size(); ++i) {
     const Vec2 e = h[(i + 1) % h.size()] - h[i];
     const double len = e.norm();
-    if (!(len > 0.0)) continue;
+    if (!(len > shortest)) continue;
     const Vec2 t = e / len, n(-t.y(), t.x());
     double wmax = 0.0, tlo = std::numeric_limits<double>::infinity(), thi = -tlo;
     for (const Vec2& q : h) {

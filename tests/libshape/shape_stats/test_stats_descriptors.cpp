@@ -85,6 +85,10 @@ TEST_CASE("stats: box descriptors are exact, in any orientation", "[stats]") {
     CHECK(rel(d.elongation, b / a) < 1e-9);
     CHECK(rel(d.flatness, c / b) < 1e-9);
     CHECK(rel(d.L_over_S, a / c) < 1e-9);
+    CHECK(rel(d.box_L_m, a) < 1e-9);
+    CHECK(rel(d.box_I_m, b) < 1e-9);
+    CHECK(rel(d.box_S_m, c) < 1e-9);
+    CHECK(d.sieve_size_m == d.box_I_m);
     CHECK(rel(d.sphericity, sphericity(a * b * c, A)) < kTol);
     // Surface-orientation tensor: F = diag(2bc, 2ac, 2ab) / A, and its indices are Zingg's ratios.
     CHECK(rel(d.sot_F1, 2 * a * b / A) < 1e-10);
@@ -273,9 +277,8 @@ TEST_CASE("stats: an empty polyhedron is refused", "[stats]") {
   CHECK_THROWS_AS(describe_rock(ConvexPolyhedron()), GeometryError);
 }
 
-// Regression: on rocks with exactly parallel faces the antipode of a face is a tie, and the edge-
-// against-edge walk of minimal_width_box once reported a width of 0 there (cube: S = 0; box: S = 0,
-// I = c), because a direction exactly at the arc's start was placed at its end (-0 in copysign).
+// On rocks with exactly parallel faces the antipode of a face is a tie; axis-aligned, the ties are
+// exact to the bit (turned at random, rounding breaks them: test_stats_sieve_size.cpp).
 TEST_CASE("stats: minimal-width box of a cube and of a box (parallel faces)", "[stats]") {
   const RockDescriptors c = describe_rock(test::cube(0.03));
   CHECK(rel(c.box_S_m, 0.03) < 1e-9);
@@ -313,20 +316,4 @@ TEST_CASE("stats: filtered counts equal the polyhedron rebuilt without the small
     ++rebuilt;
   }
   CHECK(rebuilt > 20);
-}
-
-// Known failure of minimal_width_box (sieve_size.cpp, not this module's to change): turned at random,
-// a box's parallel faces are ties only up to rounding, and for one of these orientations the walk
-// still reports S = 0 (and I = c). Marked [!shouldfail]: when the walk is fixed this case starts
-// "failing" and the mark must go (the checks then belong in the box test above).
-TEST_CASE("stats: minimal-width box of a box turned at random (near-ties)", "[stats][!shouldfail]") {
-  const double a = 0.04, b = 0.025, c = 0.01;
-  Rng rng(7);
-  for (int turn = 1; turn < 5; ++turn) {
-    const RockDescriptors d =
-        describe_rock(test::box(a, b, c).transformed(random_rotation(rng).toRotationMatrix(), Vec3(0.5, -1, 2)));
-    CHECK(rel(d.box_L_m, a) < 1e-9);
-    CHECK(rel(d.box_I_m, b) < 1e-9);
-    CHECK(rel(d.box_S_m, c) < 1e-9);
-  }
 }

@@ -13,6 +13,9 @@
 //   3. These three extents of the "minimal-width box", sorted, are L >= I >= S. The sieve size is I:
 //      moved along its L axis, the rock's cross-section fits the S x I rectangle, hence an I x I
 //      square hole. Diagonal passage of plates through the hole is not credited.
+// Exact also on shapes made of ties in any orientation (parallel faces and edges: boxes, prisms and the
+// fragments cut from them), where rounding breaks the ties at random: directions within 1e-9 rad and
+// supports within 1e-9 of an edge's length count as equal (sieve_size.cpp).
 // A rock passes a sieve of aperture a if sieve_size < a and is retained on it otherwise.
 // Rotation- and translation-invariant; homogeneous of degree 1 under uniform scaling.
 #pragma once

@@ -1,21 +1,26 @@
 # Catch2 v2 tests, one executable per library, discovered into CTest with labels from their tags.
 include(Catch)
+# Exit code of a test that skipped because a resource is absent (tests/libshape/test_resources.h,
+# tests/cli/lib/resources.sh): ctest reports it as skipped, never as passed.
+set(BALLAST_TEST_SKIP_CODE 77)
 file(GLOB_RECURSE SHAPE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libshape/*.cpp)
 add_executable(test_shape ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${SHAPE_TESTS})
 target_link_libraries(test_shape PRIVATE ballast::shape Catch2::Catch2)
 # The folders mirror libshape/src/; shared fixtures stay at the top of tests/libshape/.
 target_include_directories(test_shape PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
 target_compile_definitions(test_shape PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
-                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE})
 ballast_target_defaults(test_shape)
-catch_discover_tests(test_shape PROPERTIES LABELS unit)
+catch_discover_tests(test_shape PROPERTIES LABELS unit SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE})
 
 # End-to-end tests of the command line (shell scripts driving build/bin/ballast).
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ballast> ${CMAKE_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES LABELS e2e)
+  set_tests_properties(cli.${name} PROPERTIES LABELS e2e SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
+                                             ENVIRONMENT "BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE}")
 endforeach()
 
 # The DEM engine's tests (tests/sim/), one executable.
@@ -26,10 +31,12 @@ if(SIM_TESTS AND TARGET ballast::sim)
   # The folders mirror sim/src/; shared fixtures stay at the top of tests/sim/ and tests/libshape/.
   target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/libshape)
   target_compile_definitions(test_sim PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
-                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+                                              BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                              BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE})
   ballast_target_defaults(test_sim)
   # Passive OpenMP waiting: with two tests sharing the cores, spinning threads slow each other tenfold.
-  catch_discover_tests(test_sim PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+  catch_discover_tests(test_sim PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE"
+                                           SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE})
 endif()
 
 # A ';' in a test name splits it into a CMake list: CTest then runs a filter that matches nothing and

@@ -8,6 +8,8 @@ ballast=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/lib/resources.sh"
+need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # `ballast compare` plots with it
 artefacts="$(cd "$(dirname "$ballast")/.." && pwd)/test-artefacts/compare"
 
 "$ballast" --help | grep -q '^  stats ' || fail "--help lists stats"
@@ -148,10 +150,7 @@ expect_error 2 "install the Debian package gnuplot-nox" env PATH=/nonexistent "$
 [ ! -e "$tmp/e" ] || fail "a failed run created its output directory"
 
 # --- the report in headless Chromium: loads, no script errors, screenshot kept.
-chromium_bin=$(command -v chromium || command -v chromium-browser || true)
-if [ -z "$chromium_bin" ]; then
-  echo "SKIP (chromium not installed: Debian package chromium): report rendering check"
-else
+if need_program chromium_bin chromium chromium chromium-browser; then
   mkdir -p "$artefacts"
   cp "$html" "$artefacts/report.html"
   flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
@@ -167,3 +166,4 @@ else
   echo "report rendered in headless chromium without errors; screenshot: $artefacts/report.png"
 fi
 echo "stats/compare: all checks passed"
+test_done

@@ -2,7 +2,7 @@
 # End-to-end: a tiny main job (two bundled scans: convert, stats, generate --match on a small budget,
 # compare), then `ballast report-index`: the index links every stage's outputs, shows their figures as
 # the stages' JSON files hold them, shows missing stages as "not run", flags stale ones, and refuses bad
-# input with one line. The page is rendered in headless Chromium when it is installed.
+# input with one line. The page is rendered in headless Chromium.
 # Usage: bash report_index.sh <path-to-ballast> <source-dir>
 set -euo pipefail
 ballast=$1
@@ -10,6 +10,8 @@ src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/lib/resources.sh"
+need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # the pipeline's `ballast compare` plots with it
 
 "$ballast" --help | grep -q '^  report-index' || fail "--help lists report-index"
 "$ballast" report-index --help | grep -q 'usage: ballast report-index DIR' || fail "report-index --help"
@@ -136,10 +138,7 @@ expect_error 2 "--times: cannot open" "$ballast" report-index "$out" --times "$t
 expect_error 2 "unknown option" "$ballast" report-index "$out" --bogus 1
 
 # The page in headless Chromium: loads, no script errors.
-chromium_bin=$(command -v chromium || command -v chromium-browser || true)
-if [ -z "$chromium_bin" ]; then
-  echo "SKIP (chromium not installed: Debian package chromium): index rendering check"
-else
+if need_program chromium_bin chromium chromium chromium-browser; then
   flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
          --disable-component-update --disable-sync --user-data-dir="$tmp/chr")
   timeout 120 "$chromium_bin" "${flags[@]}" --dump-dom "file://$out/index.html" >"$tmp/dom.html" 2>"$tmp/chromium.log" \
@@ -148,3 +147,4 @@ else
   grep -q 'data-js-errors="0"' "$tmp/dom.html" || fail "script errors in the index"
 fi
 echo "report-index: all checks passed"
+test_done

@@ -5,6 +5,7 @@
 
 #include "ballast/shape/io/yade_text.h"
 #include "test_io_support.h"
+#include "test_resources.h"
 
 using namespace ballast;
 using namespace ballast::test;
@@ -31,11 +32,9 @@ TEST_CASE("io: Yade text round trip is bit-exact and keeps ids", "[io]") {
 }
 
 TEST_CASE("io: Yade text reads the peer pack of 88 rocks", "[io]") {
-  const std::string path = std::string(BALLAST_SHARED_DIR) + "/peers/pack_hummel_yade.txt";
-  if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " is absent");
-    return;
-  }
+  const auto pack = test::shared_path("peers/pack_hummel_yade.txt");
+  if (!pack) return;
+  const std::string path = pack->string();
   const auto bodies = io::read_yade_text(path);
   CHECK(bodies.size() == 88);
   double volume = 0.0;

@@ -1,4 +1,4 @@
-// Report building blocks: gnuplot SVG plots (skipped with a message where gnuplot is absent), the
+// Report building blocks: gnuplot SVG plots (test_resources.h: skipped where gnuplot is absent, failed under CI), the
 // rock renderer, HTML escaping, and the whole compare report.
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -10,6 +10,7 @@
 #include "ballast/shape/report/plot.h"
 #include "ballast/shape/report/rock_svg.h"
 #include "shape_fixtures.h"
+#include "test_resources.h"
 
 using namespace ballast;
 using namespace ballast::report;
@@ -27,10 +28,7 @@ std::set<std::string> ids_of(const std::string& svg) {
 }  // namespace
 
 TEST_CASE("stats: gnuplot plots come back as inline SVG with unique ids", "[stats][report]") {
-  if (find_gnuplot().empty()) {
-    WARN("gnuplot not installed (Debian package gnuplot-nox): plot tests skipped");
-    return;
-  }
+  if (!test::installed(!find_gnuplot().empty(), "gnuplot (Debian package gnuplot-nox)")) return;
   Plot p;
   p.title = "force \"curve\"";
   p.xlabel = "displacement (mm)";
@@ -111,10 +109,7 @@ TEST_CASE("stats: HTML escaping and tables", "[stats][report]") {
 }
 
 TEST_CASE("stats: the compare report is one self-contained page", "[stats][report]") {
-  if (find_gnuplot().empty()) {
-    WARN("gnuplot not installed (Debian package gnuplot-nox): report test skipped");
-    return;
-  }
+  if (!test::installed(!find_gnuplot().empty(), "gnuplot (Debian package gnuplot-nox)")) return;
   Rng rng(5);
   const auto rocks_a = test::random_family(rng, 12), rocks_b = test::random_family(rng, 10);
   const SetDescriptors da = describe_set(rocks_a), db = describe_set(rocks_b);

@@ -1,21 +1,20 @@
 // The real-stone bars of issue 3 on the scans in ../shared/scans/ (not part of the repository; the
-// test is skipped with a warning where the folder is absent): every file converts; with <= 40 faces
+// test is skipped where the folder is absent: test_resources.h): every file converts; with <= 40 faces
 // the polyhedron's rms distance is no worse than that of the stone's own convex hull, and its volume
 // lies between 0.95x the scan's and the hull's.
 #include <catch2/catch.hpp>
 #include <filesystem>
 
 #include "convert_support.h"
+#include "test_resources.h"
 
 using namespace ballast;
 
 TEST_CASE("convert: real stones in the shared scans folder", "[convert][real]") {
   namespace fs = std::filesystem;
-  const fs::path folder = test::shared_scans_dir();
-  if (!fs::is_directory(folder)) {
-    WARN("skipped: no real scans at " << folder.string() << " (the shared folder beside the repository)");
-    return;
-  }
+  const auto scans = test::shared_path("scans");
+  if (!scans) return;
+  const fs::path folder = *scans;
   std::vector<std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(folder)) {
     const std::string ext = e.path().extension().string();

@@ -70,6 +70,15 @@ PY
 # Options: --max-faces caps the count; --units mm on a metre file warns of an implausible size.
 "$ballast" convert "$tmp/scans/synth_001"*.ply --out "$tmp/capped" --max-faces 6 --quiet
 python3 -c "import json,sys; r=json.load(open('$tmp/capped/convert.json'))['records'][0]; assert r['faces'] <= 6, r['faces']"
+"$ballast" convert "$tmp/scans/synth_001"*.ply --out "$tmp/mm" --units mm > "$tmp/mm.txt"
+grep -q 'implausible size: .* mm across .*(--units m)' "$tmp/mm.txt" || fail "--units mm on metres: no warning: $(cat "$tmp/mm.txt")"
+python3 - "$tmp" <<'PY' || fail "--units mm on metres: the record lacks the warning"
+import json, os, sys
+mm = json.load(open(os.path.join(sys.argv[1], "mm", "convert.json")))["records"][0]
+assert mm["units"] == "mm" and any("implausible size" in w for w in mm["warnings"]), mm
+m = json.load(open(os.path.join(sys.argv[1], "capped", "convert.json")))["records"][0]
+assert not any("implausible" in w for w in m["warnings"]), m  # in metres the same file is plausible
+PY
 
 # Bad usage: exit 2 with one line.
 set +e

@@ -32,7 +32,22 @@ assert r["forms"]["flat"] == forms.count("flat"), r
 assert all(0.022 <= x["attributes"]["sieve_size_m"] < 0.032 for x in s["shapes"])
 EOT
 "$ballast" info "$tmp/a/off/rock_000001.off" >/dev/null || fail "OFF readable"
-"$ballast" generate --mass 0.5 --out "$tmp/m" | grep -q 'kg' || fail "--mass"
+# --mass: rocks are added until the total crosses the target, so the total (the rocks' volumes from
+# `ballast info` times the density) is at least 0.5 kg and below it without the last rock.
+out=$("$ballast" generate --mass 0.5 --out "$tmp/m")
+"$ballast" info "$tmp/m/rocks.shapes.json" --json >"$tmp/m/info.json"
+python3 - "$tmp/m" "$out" <<'EOT' || fail "--mass: $out"
+import json, re, sys
+d, out = sys.argv[1], sys.argv[2]
+s = json.load(open(d + "/rocks.shapes.json"))
+density = s["provenance"]["generator"]["density_kg_m3"]
+masses = [r["volume_m3"] * density for r in json.load(open(d + "/info.json"))]
+total = sum(masses)
+assert total >= 0.5 > total - masses[-1], (total, masses[-1])
+assert abs(s["provenance"]["result"]["total_mass_kg"] - total) < 1e-9 * total, s["provenance"]["result"]
+printed = float(re.search(r"wrote %d rocks \(([0-9.]+) kg" % len(masses), out).group(1))
+assert abs(printed - total) <= 0.0005, (printed, total)
+EOT
 
 # --match: distances before and after, settings found, all recorded.
 "$ballast" generate --count 60 --form flat --hard-core 0.3 --seed 9 --out "$tmp/target" >/dev/null

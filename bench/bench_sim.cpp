@@ -1,11 +1,13 @@
 // Whole-step benchmarks of the DEM engine; prints figures (docs/benchmarks.md), asserts nothing.
 //   build/bin/bench_sim                 the Yade peer pack (1 thread), scaling 1k..20k, threads 1 vs 2
+//                                       (BALLAST_YADE_STEPS_PER_S=S adds the ratio to Yade's S steps/s)
 //   build/bin/bench_sim quick           smaller sizes
 //   build/bin/bench_sim sizes N...      only the scaling table, for these numbers of rocks
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -154,6 +156,19 @@ void peer_pack(bool quick) {
     std::printf("Yade peer pack: skipped (../shared/peers/pack_hummel_yade.txt absent)\n");
     return;
   }
+  // Yade's figure is an input, not a constant: its steps/s on the same pack and machine, from
+  // `yade -n -x -j1 ../shared/peers/yade_hummel.py bench ../shared/peers/pack_hummel_yade.txt STEPS`
+  // (the steps_per_s of its RESULT line).
+  double yade_steps_per_s = 0.0;
+  if (const char* yade = std::getenv("BALLAST_YADE_STEPS_PER_S")) {
+    char* end = nullptr;
+    yade_steps_per_s = std::strtod(yade, &end);
+    if (end == yade || *end != '\0' || !(yade_steps_per_s > 0.0) || !std::isfinite(yade_steps_per_s)) {
+      std::fprintf(
+          stderr, "bench_sim: BALLAST_YADE_STEPS_PER_S: expected Yade's steps/s (a positive number), got '%s'\n", yade);
+      std::exit(2);
+    }
+  }
   Scene sc = read_scene(std::string(BALLAST_SOURCE_DIR) + "/sim/scenes/yade-peer-pack.toml");
   omp_set_num_threads(1);
   Simulation sim(std::move(sc.world), sc.engine);
@@ -162,10 +177,13 @@ void peer_pack(bool quick) {
   const auto t0 = Clock::now();
   for (int k = 0; k < steps; ++k) sim.step();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf(
-      "Yade peer pack (88 rocks in the decagonal tube, 1 thread): %.0f steps/s, %d real contacts "
-      "(Yade 2023.02a: 13.4 steps/s -> %.0fx)\n",
-      steps / wall, sim.real_contacts(), steps / wall / 13.4);
+  std::printf("Yade peer pack (88 rocks in the decagonal tube, 1 thread): %.0f steps/s, %d real contacts\n",
+              steps / wall, sim.real_contacts());
+  if (yade_steps_per_s > 0.0)
+    std::printf("  against Yade's %g steps/s (BALLAST_YADE_STEPS_PER_S): %.0fx\n", yade_steps_per_s,
+                steps / wall / yade_steps_per_s);
+  else
+    std::printf("  (set BALLAST_YADE_STEPS_PER_S to Yade's steps/s on this pack for the ratio)\n");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "ballast/shape/scan/synthetic_scan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -241,6 +242,41 @@ nlohmann::json truth_json(const SyntheticScan& scan, const std::string& units, d
                                 {"min_crease_deg", scan.spec.min_crease_deg}}}};
   if (seed_note >= 0) j["seed"] = seed_note;
   return j;
+}
+
+TriangleMesh sample_point_cloud(const TriangleMesh& mesh, int points, Rng& rng, double noise_abs) {
+  if (mesh.triangles.empty()) throw GeometryError("point-cloud sampling: the mesh has no triangles");
+  if (points < 1) throw GeometryError("point-cloud sampling: at least 1 point, asked for " + std::to_string(points));
+  std::vector<double> cumulative_area;
+  double total = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    total += 0.5 * mesh.triangle_normal_area2(static_cast<int>(t)).norm();
+    cumulative_area.push_back(total);
+  }
+  if (!(total > 0)) throw GeometryError("point-cloud sampling: the mesh has no area");
+  TriangleMesh cloud;
+  for (int i = 0; i < points; ++i) {
+    const double at = uniform01(rng) * total;
+    const size_t t = std::min<size_t>(std::upper_bound(cumulative_area.begin(), cumulative_area.end(), at) - cumulative_area.begin(),
+                                      mesh.triangles.size() - 1);
+    // Uniform on the triangle: the square root folds the unit square onto it without bias.
+    const double r1 = std::sqrt(uniform01(rng)), r2 = uniform01(rng);
+    const Triangle& f = mesh.triangles[t];
+    Vec3 x = (1 - r1) * mesh.vertices[f[0]] + r1 * (1 - r2) * mesh.vertices[f[1]] + r1 * r2 * mesh.vertices[f[2]];
+    if (noise_abs > 0) x += noise_abs * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    cloud.vertices.push_back(x);
+  }
+  return cloud;
+}
+
+void write_xyz(const TriangleMesh& cloud, const std::string& path, double scale) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    char line[96];
+    for (const Vec3& v : cloud.vertices) {
+      std::snprintf(line, sizeof line, "%.9g %.9g %.9g\n", v.x() * scale, v.y() * scale, v.z() * scale);
+      out << line;
+    }
+  });
 }
 
 void write_binary_stl(const TriangleMesh& mesh, const std::string& path, double scale) {

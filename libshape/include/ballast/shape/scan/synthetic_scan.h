@@ -45,7 +45,13 @@ SyntheticScan make_synthetic_scan(Rng& rng, const SyntheticScanSpec& spec);
 // stated unit), faces, vertices, volume_m3, r_eq_m, surface_m2, face area fractions, the spec.
 nlohmann::json truth_json(const SyntheticScan& scan, const std::string& units, double seed_note = -1);
 
+// A point cloud as a scanner without a mesher gives it: `points` points drawn area-uniformly on the
+// mesh's triangles, each moved by Gaussian noise of standard deviation noise_abs (file units). Same
+// seed, same cloud.
+TriangleMesh sample_point_cloud(const TriangleMesh& mesh, int points, Rng& rng, double noise_abs = 0);
+
 // Scan writers (atomic). `scale` multiplies coordinates (1000 writes millimetres).
+void write_xyz(const TriangleMesh& cloud, const std::string& path, double scale = 1.0);  // "x y z" lines
 void write_binary_stl(const TriangleMesh& mesh, const std::string& path, double scale = 1.0);
 void write_binary_ply(const TriangleMesh& mesh, const std::string& path, double scale = 1.0);
 void write_ascii_obj(const TriangleMesh& mesh, const std::string& path, double scale = 1.0);

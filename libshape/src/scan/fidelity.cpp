@@ -40,101 +40,12 @@ double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, con
     return (b + w * (c - b) - p).squaredNorm();
   }
   const double denom = va + vb + vc;
-  if (!(std::abs(denom) > 0)) return std::min({point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, a, c)});
+  if (!(std::abs(denom) > 0))
+    return std::min(
+        {point_segment_distance2(p, a, b), point_segment_distance2(p, b, c), point_segment_distance2(p, a, c)});
   const double v = vb / denom, w = vc / denom;
   return (a + ab * v + ac * w - p).squaredNorm();
 }
-
-// Triangles (or points) binned by their bounding boxes in a uniform grid; nearest-distance queries
-// search shells of cells outward until no closer element can exist.
-class NearestSurface {
- public:
-  explicit NearestSurface(const TriangleMesh& mesh) : mesh_(mesh) {
-    const Aabb box = mesh.bounds();
-    const size_t n = mesh.is_point_cloud() ? mesh.vertices.size() : mesh.triangles.size();
-    // About four elements per occupied cell: the cell is twice the spacing of the elements over the
-    // surface (mesh area, or the box's surface for a cloud), with at most 8M cells in all.
-    const Vec3 size = box.size().cwiseMax(Vec3::Constant(1e-12 * box.diagonal() + 1e-300));
-    double area = 0;
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) area += 0.5 * mesh.triangle_normal_area2(static_cast<int>(t)).norm();
-    if (mesh.is_point_cloud()) area = 2 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
-    cell_ = 2.0 * std::sqrt(area / std::max<size_t>(1, n));
-    cell_ = std::max({cell_, std::cbrt(size.prod() / 8e6), box.diagonal() / 1000.0});
-    origin_ = box.lo;
-    for (int i = 0; i < 3; ++i) dims_[i] = std::max(1, static_cast<int>(size(i) / cell_) + 1);
-    start_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
-    // Two passes (count, fill) for a compact layout.
-    for (int pass = 0; pass < 2; ++pass) {
-      std::vector<int> fill;
-      if (pass == 1) {
-        for (size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
-        items_.resize(start_.back());
-        fill.assign(start_.begin(), start_.end() - 1);
-      }
-      for (size_t e = 0; e < n; ++e) {
-        Vec3 lo, hi;
-        if (mesh.is_point_cloud()) {
-          lo = hi = mesh.vertices[e];
-        } else {
-          const Triangle& t = mesh.triangles[e];
-          lo = mesh.vertices[t[0]].cwiseMin(mesh.vertices[t[1]]).cwiseMin(mesh.vertices[t[2]]);
-          hi = mesh.vertices[t[0]].cwiseMax(mesh.vertices[t[1]]).cwiseMax(mesh.vertices[t[2]]);
-        }
-        const auto a = coords(lo), b = coords(hi);
-        for (int z = a[2]; z <= b[2]; ++z)
-          for (int y = a[1]; y <= b[1]; ++y)
-            for (int x = a[0]; x <= b[0]; ++x) {
-              const size_t c = index(x, y, z);
-              if (pass == 0) ++start_[c + 1];
-              else items_[fill[c]++] = static_cast<int>(e);
-            }
-      }
-    }
-  }
-
-  double distance(const Vec3& p) const {
-    const auto c = coords(p);
-    // Distance from p to the outside of its cell's neighbourhood of radius r bounds what a farther shell
-    // can hold.
-    double best2 = std::numeric_limits<double>::infinity();
-    const int max_r = std::max({dims_[0], dims_[1], dims_[2]});
-    for (int r = 0; r <= max_r; ++r) {
-      for (int z = c[2] - r; z <= c[2] + r; ++z)
-        for (int y = c[1] - r; y <= c[1] + r; ++y) {
-          // Only the shell: inner rows visit their two ends.
-          const bool full_row = std::abs(z - c[2]) == r || std::abs(y - c[1]) == r;
-          for (int x = c[0] - r; x <= c[0] + r; x += full_row || r == 0 ? 1 : 2 * r) {
-            if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
-            const size_t cell = index(x, y, z);
-            for (int k = start_[cell]; k < start_[cell + 1]; ++k) best2 = std::min(best2, distance2(p, items_[k]));
-          }
-        }
-      // Everything not yet visited lies beyond the shell: at least r cells away from p's cell.
-      const double reach = r * cell_;
-      if (best2 <= reach * reach) break;
-    }
-    return std::sqrt(best2);
-  }
-
- private:
-  std::array<int, 3> coords(const Vec3& p) const {
-    std::array<int, 3> c;
-    for (int i = 0; i < 3; ++i) c[i] = std::clamp(static_cast<int>(std::floor((p(i) - origin_(i)) / cell_)), 0, dims_[i] - 1);
-    return c;
-  }
-  size_t index(int x, int y, int z) const { return (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x; }
-  double distance2(const Vec3& p, int e) const {
-    if (mesh_.is_point_cloud()) return (mesh_.vertices[e] - p).squaredNorm();
-    const Triangle& t = mesh_.triangles[e];
-    return point_triangle_distance2(p, mesh_.vertices[t[0]], mesh_.vertices[t[1]], mesh_.vertices[t[2]]);
-  }
-
-  const TriangleMesh& mesh_;
-  Vec3 origin_;
-  double cell_ = 1;
-  int dims_[3] = {1, 1, 1};
-  std::vector<int> start_, items_;
-};
 
 }  // namespace
 
@@ -161,19 +72,26 @@ double distance_to_boundary(const ConvexPolyhedron& p, const Vec3& x) {
       continue;
     }
     for (size_t i = 0; i < face.size(); ++i)
-      best2 = std::min(best2, point_segment_distance2(x, p.vertices()[face[i]], p.vertices()[face[(i + 1) % face.size()]]));
+      best2 =
+          std::min(best2, point_segment_distance2(x, p.vertices()[face[i]], p.vertices()[face[(i + 1) % face.size()]]));
   }
   return std::sqrt(best2);
 }
 
-Fidelity measure_fidelity(const TriangleMesh& scan, const ConvexPolyhedron& poly, int poly_samples) {
-  Fidelity f;
-  // Scan to polyhedron, weighted by the area around each vertex.
+namespace {
+
+std::vector<double> scan_vertex_weights(const TriangleMesh& scan) {
   std::vector<double> weight(scan.vertices.size(), scan.is_point_cloud() ? 1.0 : 0.0);
   for (size_t t = 0; t < scan.triangles.size(); ++t) {
     const double a = 0.5 * scan.triangle_normal_area2(static_cast<int>(t)).norm() / 3.0;
     for (int v : scan.triangles[t]) weight[v] += a;
   }
+  return weight;
+}
+
+// Scan to polyhedron, weighted by the area around each vertex.
+Fidelity scan_to_polyhedron(const TriangleMesh& scan, const std::vector<double>& weight, const ConvexPolyhedron& poly) {
+  Fidelity f;
   double sum_w = 0, sum_wd2 = 0;
   for (size_t v = 0; v < scan.vertices.size(); ++v) {
     if (weight[v] <= 0) continue;
@@ -183,13 +101,110 @@ Fidelity measure_fidelity(const TriangleMesh& scan, const ConvexPolyhedron& poly
     f.scan_to_poly_max = std::max(f.scan_to_poly_max, d);
   }
   f.rms = sum_w > 0 ? std::sqrt(sum_wd2 / sum_w) : 0.0;
-  // Polyhedron to scan: each face fan-triangulated, each triangle sampled on a barycentric lattice with
-  // a density proportional to its area.
-  if (poly_samples <= 0) {
-    f.hausdorff = f.scan_to_poly_max;
-    return f;
+  f.hausdorff = f.scan_to_poly_max;
+  return f;
+}
+
+}  // namespace
+
+ScanSurface::ScanSurface(const TriangleMesh& mesh) : scan_(mesh), weight_(scan_vertex_weights(mesh)) {
+  const Aabb box = mesh.bounds();
+  const size_t n = mesh.is_point_cloud() ? mesh.vertices.size() : mesh.triangles.size();
+  // About four elements per occupied cell: the cell is twice the spacing of the elements over the
+  // surface (mesh area, or the box's surface for a cloud), with at most 8M cells in all.
+  const Vec3 size = box.size().cwiseMax(Vec3::Constant(1e-12 * box.diagonal() + 1e-300));
+  double area = 0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    area += 0.5 * mesh.triangle_normal_area2(static_cast<int>(t)).norm();
+  if (mesh.is_point_cloud()) area = 2 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
+  cell_ = 2.0 * std::sqrt(area / std::max<size_t>(1, n));
+  cell_ = std::max({cell_, std::cbrt(size.prod() / 8e6), box.diagonal() / 1000.0});
+  origin_ = box.lo;
+  for (int i = 0; i < 3; ++i) dims_[i] = std::max(1, static_cast<int>(size(i) / cell_) + 1);
+  start_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2] + 1, 0);
+  // Two passes (count, fill) for a compact layout.
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> fill;
+    if (pass == 1) {
+      for (size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+      items_.resize(start_.back());
+      fill.assign(start_.begin(), start_.end() - 1);
+    }
+    for (size_t e = 0; e < n; ++e) {
+      Vec3 lo, hi;
+      if (mesh.is_point_cloud()) {
+        lo = hi = mesh.vertices[e];
+      } else {
+        const Triangle& t = mesh.triangles[e];
+        lo = mesh.vertices[t[0]].cwiseMin(mesh.vertices[t[1]]).cwiseMin(mesh.vertices[t[2]]);
+        hi = mesh.vertices[t[0]].cwiseMax(mesh.vertices[t[1]]).cwiseMax(mesh.vertices[t[2]]);
+      }
+      const auto a = coords(lo), b = coords(hi);
+      for (int z = a[2]; z <= b[2]; ++z)
+        for (int y = a[1]; y <= b[1]; ++y)
+          for (int x = a[0]; x <= b[0]; ++x) {
+            const size_t c = index(x, y, z);
+            if (pass == 0)
+              ++start_[c + 1];
+            else
+              items_[fill[c]++] = static_cast<int>(e);
+          }
+    }
   }
-  const NearestSurface nearest(scan);
+}
+
+double ScanSurface::distance(const Vec3& p) const { return distance_beyond(p, -1.0); }
+
+double ScanSurface::distance_beyond(const Vec3& p, double floor) const {
+  const auto c = coords(p);
+  const double floor2 = floor < 0 ? -1.0 : floor * floor;
+  // Distance from p to the outside of its cell's neighbourhood of radius r bounds what a farther shell
+  // can hold.
+  double best2 = std::numeric_limits<double>::infinity();
+  const int max_r = std::max({dims_[0], dims_[1], dims_[2]});
+  for (int r = 0; r <= max_r; ++r) {
+    for (int z = c[2] - r; z <= c[2] + r; ++z)
+      for (int y = c[1] - r; y <= c[1] + r; ++y) {
+        // Only the shell: inner rows visit their two ends.
+        const bool full_row = std::abs(z - c[2]) == r || std::abs(y - c[1]) == r;
+        for (int x = c[0] - r; x <= c[0] + r; x += full_row || r == 0 ? 1 : 2 * r) {
+          if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
+          const size_t cell = index(x, y, z);
+          for (int k = start_[cell]; k < start_[cell + 1]; ++k) best2 = std::min(best2, distance2(p, items_[k]));
+          if (best2 <= floor2) return std::sqrt(best2);
+        }
+      }
+    // Everything not yet visited lies beyond the shell: at least r cells away from p's cell.
+    const double reach = r * cell_;
+    if (best2 <= reach * reach) break;
+  }
+  return std::sqrt(best2);
+}
+
+std::array<int, 3> ScanSurface::coords(const Vec3& p) const {
+  std::array<int, 3> c;
+  for (int i = 0; i < 3; ++i)
+    c[i] = std::clamp(static_cast<int>(std::floor((p(i) - origin_(i)) / cell_)), 0, dims_[i] - 1);
+  return c;
+}
+
+double ScanSurface::distance2(const Vec3& p, int e) const {
+  if (scan_.is_point_cloud()) return (scan_.vertices[e] - p).squaredNorm();
+  const Triangle& t = scan_.triangles[e];
+  return point_triangle_distance2(p, scan_.vertices[t[0]], scan_.vertices[t[1]], scan_.vertices[t[2]]);
+}
+
+Fidelity measure_fidelity(const TriangleMesh& scan, const ConvexPolyhedron& poly, int poly_samples) {
+  if (poly_samples <= 0) return scan_to_polyhedron(scan, scan_vertex_weights(scan), poly);
+  return measure_fidelity(ScanSurface(scan), poly, poly_samples);
+}
+
+Fidelity measure_fidelity(const ScanSurface& surface, const ConvexPolyhedron& poly, int poly_samples) {
+  Fidelity f = scan_to_polyhedron(surface.scan(), surface.vertex_weights(), poly);
+  if (poly_samples <= 0) return f;
+  // Polyhedron to scan: each face fan-triangulated, each triangle sampled on a barycentric lattice with
+  // a density proportional to its area. Only the maximum is kept, so a sample that the scan comes
+  // within the running maximum of needs no exact distance.
   const double per_area = poly_samples / poly.surface_area();
   for (int fc = 0; fc < poly.num_faces(); ++fc) {
     const auto face = poly.face(fc);
@@ -202,7 +217,7 @@ Fidelity measure_fidelity(const TriangleMesh& scan, const ConvexPolyhedron& poly
       for (int u = 0; u <= k; ++u)
         for (int w = 0; u + w <= k; ++w) {
           const Vec3 x = a + (b - a) * (static_cast<double>(u) / k) + (c - a) * (static_cast<double>(w) / k);
-          f.poly_to_scan_max = std::max(f.poly_to_scan_max, nearest.distance(x));
+          f.poly_to_scan_max = std::max(f.poly_to_scan_max, surface.distance_beyond(x, f.poly_to_scan_max));
         }
     }
   }

@@ -500,25 +500,39 @@ double explained_fraction(const Segmentation& seg, const ConvexPolyhedron& poly)
   return total > 0 ? explained / total : 0.0;
 }
 
-FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentation& seg, const FitParams& params) {
-  // Samples: the triangles (or points) themselves, else the segmentation's cells (coarse scans would
-  // otherwise have too few cells for max_faces planes).
-  std::vector<PlaneMoments> own;
-  std::vector<Vec3> own_normal;
+ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg) {
+  // The triangles (or points) themselves, else the segmentation's cells (coarse scans would otherwise
+  // have too few cells for max_faces planes).
+  ClusterSamples out;
   const size_t n_samples = seg.sample_cell.size();
   if (n_samples <= kMaxClusterSamples) {
+    out.moments.reserve(n_samples);
+    out.normal.reserve(n_samples);
     for (size_t s = 0; s < n_samples; ++s) {
-      own.push_back(sample_moments(mesh, s));
-      const double len = own.back().normal_sum.norm();
-      if (!(own.back().weight > 0)) {
-        own.pop_back();
-        continue;
-      }
-      own_normal.push_back(len > 0 ? Vec3(own.back().normal_sum / len) : Vec3::UnitZ());
+      const PlaneMoments m = sample_moments(mesh, s);
+      if (!(m.weight > 0)) continue;
+      const double len = m.normal_sum.norm();
+      out.moments.push_back(m);
+      out.normal.push_back(len > 0 ? Vec3(m.normal_sum / len) : Vec3::UnitZ());
     }
   }
-  const std::vector<PlaneMoments>& cells = own.empty() ? seg.cells : own;
-  const std::vector<Vec3>& cell_normal = own.empty() ? seg.cell_normal : own_normal;
+  if (out.moments.empty()) {
+    out.moments = seg.cells;
+    out.normal = seg.cell_normal;
+  }
+  for (const PlaneMoments& m : out.moments) out.mean.push_back(m.mean());
+  return out;
+}
+
+FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentation& seg, const FitParams& params) {
+  return fit_polyhedron_by_clustering(mesh, cluster_samples(mesh, seg), params);
+}
+
+FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const ClusterSamples& samples,
+                                       const FitParams& params) {
+  const std::vector<PlaneMoments>& cells = samples.moments;
+  const std::vector<Vec3>& cell_normal = samples.normal;
+  const std::vector<Vec3>& cell_mean = samples.mean;
   const int nc = static_cast<int>(cells.size());
   if (nc < kMinClusterCells) throw GeometryError("too few surface cells to cluster into planes");
   // Seeds: farthest-point sampling of the normals, from the heaviest cell.
@@ -547,12 +561,12 @@ FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentat
   for (int s : seeds) {
     const Vec3 n = cell_normal[s];
     double d = -std::numeric_limits<double>::infinity();
-    for (int c = 0; c < nc; ++c) d = std::max(d, n.dot(cells[c].mean()));
+    for (int c = 0; c < nc; ++c) d = std::max(d, n.dot(cell_mean[c]));
     planes.push_back({n, d});
   }
   for (int sweep = 0; sweep < kClusterSweeps; ++sweep) {
     std::vector<PlaneMoments> acc(planes.size());
-    for (int c = 0; c < nc; ++c) acc[farthest_in_front(planes, cells[c].mean()).plane].add(cells[c]);
+    for (int c = 0; c < nc; ++c) acc[farthest_in_front(planes, cell_mean[c]).plane].add(cells[c]);
     std::vector<Plane> next;
     for (size_t f = 0; f < planes.size(); ++f) {
       if (acc[f].weight <= 0) continue;
@@ -560,7 +574,12 @@ FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentat
       if (p.n.dot(planes[f].n) < kMinClusterTurnCos) p = {planes[f].n, planes[f].n.dot(acc[f].mean())};
       next.push_back(p);
     }
+    // Planes that reproduce themselves are a fixed point: every further sweep would give them again.
+    const bool settled = next.size() == planes.size() &&
+                         std::equal(next.begin(), next.end(), planes.begin(),
+                                    [](const Plane& a, const Plane& b) { return a.n == b.n && a.d == b.d; });
     planes = std::move(next);
+    if (settled) break;
   }
   FitResult result;
   result.regions = static_cast<int>(planes.size());

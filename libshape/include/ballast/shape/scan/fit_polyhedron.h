@@ -45,6 +45,16 @@ FitResult fit_polyhedron(const TriangleMesh& mesh, const Segmentation& seg, cons
 // same small-face and max_faces pruning. Deterministic.
 FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentation& seg, const FitParams& params);
 
+// The samples it clusters (triangles or points, or the segmentation's cells for very large scans) with
+// their unit normals and centroids: prepared once for several clusterings of one scan.
+struct ClusterSamples {
+  std::vector<PlaneMoments> moments;
+  std::vector<Vec3> normal, mean;
+};
+ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg);
+FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const ClusterSamples& samples,
+                                       const FitParams& params);
+
 // The share of the surface (cell weight) that the fit's planes explain: cells within the segmentation's
 // distance of their face's plane and facing the same way. Low for rounded rocks.
 double explained_fraction(const Segmentation& seg, const ConvexPolyhedron& poly);

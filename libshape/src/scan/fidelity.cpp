@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace ballast::scan {
 namespace {
@@ -47,11 +48,94 @@ double point_triangle_distance2(const Vec3& p, const Vec3& a, const Vec3& b, con
   return (a + ab * v + ac * w - p).squaredNorm();
 }
 
-}  // namespace
+// The planes of a polyhedron with many faces (a scan's hull has hundreds to thousands) grouped by normal
+// direction, with an upper bound of the signed distance over each group, so that a point's largest
+// signed distance needs only the groups that can hold it: the same value as the plain maximum, bit for
+// bit, since the planes it evaluates are evaluated as there.
+class PlaneGroups {
+ public:
+  explicit PlaneGroups(const ConvexPolyhedron& p) : p_(p) {
+    // A cube map of the normals, g x g cells per side, about kPerGroup planes per group.
+    constexpr int kPerGroup = 16;
+    const int g = std::max(1, static_cast<int>(std::sqrt(p.num_faces() / (6.0 * kPerGroup))));
+    std::vector<std::vector<int>> members(6 * g * g);
+    for (int f = 0; f < p.num_faces(); ++f) {
+      const Vec3& n = p.planes()[f].n;
+      int axis = 0;
+      for (int i = 1; i < 3; ++i)
+        if (std::abs(n(i)) > std::abs(n(axis))) axis = i;
+      auto bin = [&](int i) {
+        return std::clamp(static_cast<int>((n((axis + i) % 3) / std::abs(n(axis)) + 1) * 0.5 * g), 0, g - 1);
+      };
+      members[((2 * axis + (n(axis) < 0 ? 1 : 0)) * g + bin(1)) * g + bin(2)].push_back(f);
+    }
+    double largest = 0;
+    for (const Plane& pl : p.planes()) largest = std::max(largest, std::abs(pl.d));
+    // Rounding of the bounds (coordinates and offsets of size `largest`) is far below this.
+    margin_ = 1e-12 *
+              (largest + p.bounds().hi.cwiseAbs().maxCoeff() + p.bounds().lo.cwiseAbs().maxCoeff() + p.length_scale());
+    for (auto& planes : members) {
+      if (planes.empty()) continue;
+      Group group;
+      Vec3 sum = Vec3::Zero();
+      for (int f : planes) {
+        sum += p.planes()[f].n;
+        group.centre += p.vertices()[p.face(f)[0]];
+      }
+      group.direction = sum.normalized();
+      group.centre /= static_cast<double>(planes.size());
+      group.offset = std::numeric_limits<double>::infinity();
+      for (int f : planes) {
+        const Plane& pl = p.planes()[f];
+        group.spread = std::max(group.spread, (pl.n - group.direction).norm());
+        group.offset = std::min(group.offset, pl.d - pl.n.dot(group.centre));
+      }
+      group.planes = std::move(planes);
+      groups_.push_back(std::move(group));
+    }
+  }
 
-double distance_to_boundary(const ConvexPolyhedron& p, const Vec3& x) {
+  // max over the planes of n.x - d. With a group's centre c (near its faces), y = x - c and
+  // e = d - n.c, n.x - d = n.y - e, and n.y <= direction.y + spread |y| over the group.
+  double max_signed_distance(const Vec3& x) const {
+    bound_.resize(groups_.size());
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      const Vec3 y = x - groups_[g].centre;
+      bound_[g] = groups_[g].direction.dot(y) + groups_[g].spread * y.norm() - groups_[g].offset + margin_;
+    }
+    double smax = -std::numeric_limits<double>::infinity();
+    while (true) {
+      size_t next = 0;
+      for (size_t g = 1; g < groups_.size(); ++g)
+        if (bound_[g] > bound_[next]) next = g;
+      if (!(bound_[next] > smax)) break;
+      for (int f : groups_[next].planes) smax = std::max(smax, p_.planes()[f].signed_distance(x));
+      bound_[next] = -std::numeric_limits<double>::infinity();
+    }
+    return smax;
+  }
+
+ private:
+  struct Group {
+    Vec3 centre = Vec3::Zero(), direction = Vec3::Zero();
+    double offset = 0, spread = 0;
+    std::vector<int> planes;
+  };
+  const ConvexPolyhedron& p_;
+  double margin_ = 0;
+  std::vector<Group> groups_;
+  mutable std::vector<double> bound_;
+};
+
+// Polyhedra with more faces than this go through PlaneGroups; below, the plain loop is as fast.
+constexpr int kGroupedPlanesFrom = 64;
+
+double distance_to_boundary(const ConvexPolyhedron& p, const Vec3& x, const PlaneGroups* groups) {
   double smax = -std::numeric_limits<double>::infinity();
-  for (const Plane& pl : p.planes()) smax = std::max(smax, pl.signed_distance(x));
+  if (groups)
+    smax = groups->max_signed_distance(x);
+  else
+    for (const Plane& pl : p.planes()) smax = std::max(smax, pl.signed_distance(x));
   if (smax <= 0) return -smax;
   // Outside: the nearest boundary point lies on a face whose plane x is in front of.
   double best2 = std::numeric_limits<double>::infinity();
@@ -78,6 +162,10 @@ double distance_to_boundary(const ConvexPolyhedron& p, const Vec3& x) {
   return std::sqrt(best2);
 }
 
+}  // namespace
+
+double distance_to_boundary(const ConvexPolyhedron& p, const Vec3& x) { return distance_to_boundary(p, x, nullptr); }
+
 namespace {
 
 std::vector<double> scan_vertex_weights(const TriangleMesh& scan) {
@@ -92,10 +180,12 @@ std::vector<double> scan_vertex_weights(const TriangleMesh& scan) {
 // Scan to polyhedron, weighted by the area around each vertex.
 Fidelity scan_to_polyhedron(const TriangleMesh& scan, const std::vector<double>& weight, const ConvexPolyhedron& poly) {
   Fidelity f;
+  std::optional<PlaneGroups> groups;
+  if (poly.num_faces() > kGroupedPlanesFrom) groups.emplace(poly);
   double sum_w = 0, sum_wd2 = 0;
   for (size_t v = 0; v < scan.vertices.size(); ++v) {
     if (weight[v] <= 0) continue;
-    const double d = distance_to_boundary(poly, scan.vertices[v]);
+    const double d = distance_to_boundary(poly, scan.vertices[v], groups ? &*groups : nullptr);
     sum_w += weight[v];
     sum_wd2 += weight[v] * d * d;
     f.scan_to_poly_max = std::max(f.scan_to_poly_max, d);

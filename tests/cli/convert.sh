@@ -42,7 +42,8 @@ good = [r for r in records if "error" not in r]
 assert len(bad) == 1 and "broken.stl" in bad[0]["input"], bad
 assert len(good) == 5, [r["input"] for r in good]   # 4 scans + 1 copy (the other copy is the same stem: renamed)
 keys = ["input", "units", "units_inferred", "triangles", "points", "holes", "nonmanifold_edges", "faces", "vertices",
-        "volume_scan_m3", "volume_poly_m3", "r_eq_m", "hausdorff_rel", "rms_rel", "convexity", "seconds", "warnings"]
+        "volume_scan_m3", "volume_poly_m3", "r_eq_m", "hausdorff_rel", "rms_rel", "convexity", "seconds", "warnings",
+        "hull_rms_rel", "hull_hausdorff_rel", "selection"]
 for r in good:
     for k in keys:
         assert k in r, (k, r["input"])
@@ -57,6 +58,12 @@ for r in good:
     if truth["scan"]["holes"] == 0 and truth["min_face_fraction"] >= 0.01:
         assert r["faces"] == truth["faces"], (r["input"], r["faces"], truth["faces"])
     assert os.path.exists(os.path.join(tmp, "out", r["output"]))
+    # The default chooses by fidelity: no worse than the hull, the target stated.
+    assert r["selection"]["rule"] == "fidelity", r["selection"]
+    assert r["selection"]["target_met"] and r["rms_rel"] <= r["selection"]["target_rms_rel"], (r["input"], r["selection"])
+    assert r["rms_rel"] <= r["hull_rms_rel"], (r["input"], r["rms_rel"], r["hull_rms_rel"])
+assert report["options"]["angle_deg"] is None and report["options"]["tolerance"] is None, report["options"]
+assert report["options"]["default_tolerance"] == 0.03, report["options"]
 shapes = json.load(open(os.path.join(tmp, "out", "shapes.shapes.json")))
 assert shapes["format"] == "ballast-shapes"
 assert len(shapes["shapes"]) == 5
@@ -71,7 +78,24 @@ PY
 "$ballast" convert "$tmp/scans/synth_001"*.ply --out "$tmp/capped" --max-faces 6 --quiet
 python3 -c "import json,sys; r=json.load(open('$tmp/capped/convert.json'))['records'][0]; assert r['faces'] <= 6, r['faces']"
 
+# --angle alone: that one segmentation, the hull's figures still written; --compare-hull is still accepted.
+"$ballast" convert "$tmp/scans/synth_001"*.ply --out "$tmp/angle" --angle 12 --compare-hull --quiet
+python3 - "$tmp/angle/convert.json" <<'PY'
+import json, sys
+report = json.load(open(sys.argv[1]))
+r = report["records"][0]
+assert report["options"]["angle_deg"] == 12, report["options"]
+assert r["selection"]["rule"] == "angle" and r["selection"]["target_rms_rel"] is None, r["selection"]
+assert r["segmentation"]["angle_deg"] == 12, r["segmentation"]
+assert r["hull_rms_rel"] > 0 and r["hull_hausdorff_rel"] > 0, r
+PY
+
 # Bad usage: exit 2 with one line.
+set +e
+"$ballast" convert "$tmp/scans" --out "$tmp/x" --angle 90 2> "$tmp/usage.txt"; rc=$?
+set -e
+[ "$rc" -eq 2 ] || fail "bad --angle: exit code $rc, expected 2"
+grep -q -- '--angle' "$tmp/usage.txt" || fail "bad --angle: message does not name the option"
 set +e
 "$ballast" convert "$tmp/scans" --out "$tmp/x" --units furlongs 2> "$tmp/usage.txt"; rc=$?
 set -e

@@ -500,12 +500,12 @@ double explained_fraction(const Segmentation& seg, const ConvexPolyhedron& poly)
   return total > 0 ? explained / total : 0.0;
 }
 
-ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg) {
+ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg, size_t max_samples) {
   // The triangles (or points) themselves, else the segmentation's cells (coarse scans would otherwise
   // have too few cells for max_faces planes).
   ClusterSamples out;
   const size_t n_samples = seg.sample_cell.size();
-  if (n_samples <= kMaxClusterSamples) {
+  if (n_samples <= max_samples) {
     out.moments.reserve(n_samples);
     out.normal.reserve(n_samples);
     for (size_t s = 0; s < n_samples; ++s) {
@@ -525,7 +525,7 @@ ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg
 }
 
 FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentation& seg, const FitParams& params) {
-  return fit_polyhedron_by_clustering(mesh, cluster_samples(mesh, seg), params);
+  return fit_polyhedron_by_clustering(mesh, cluster_samples(mesh, seg, kMaxClusterSamples), params);
 }
 
 FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const ClusterSamples& samples,

@@ -170,7 +170,7 @@ void write_scan_html(const std::vector<HtmlRock>& rocks, const std::string& path
             (r.scan.is_point_cloud() ? " points" : " triangles") + ")</figcaption></figure><figure><canvas id=poly" +
             std::to_string(i) + " width=320 height=320></canvas><figcaption>polyhedron (" +
             std::to_string(r.polyhedron.num_faces()) + " faces)</figcaption></figure><table>";
-    for (const char* key : {"input", "units", "faces", "volume_scan_m3", "volume_poly_m3", "r_eq_m", "rms_rel", "hausdorff_rel",
+    for (const char* key : {"input", "units", "faces", "volume_scan_m3", "volume_poly_m3", "r_eq_m", "rms_rel", "hull_rms_rel", "hausdorff_rel",
                             "convexity", "holes", "nonmanifold_edges", "seconds"}) {
       if (!r.record.contains(key)) continue;
       const auto& v = r.record[key];

@@ -250,7 +250,24 @@ TEST_CASE("convert: a point cloud with 5 % outliers", "[convert]") {
   }
   dir.write("cloud.xyz", xyz.str());
   const auto r = convert(dir.file("cloud.xyz"));
-  CHECK(r.record["outliers_removed"].get<int>() > static_cast<int>(n / 40));
+  // Outliers are removed if they lie apart from the surface; those thrown along it stay. Every one
+  // farther than 0.2 r_eq from the surface goes, and no more than were added.
+  int far = 0;
+  {
+    Rng again(5);
+    for (size_t i = 0; i < n / 20; ++i) {
+      const Vec3 v = s.mesh.vertices[static_cast<size_t>(uniform01(again) * n)] +
+                     0.4 * r_eq * random_unit_vector(again) * (0.3 + uniform01(again));
+      far += scan::distance_to_boundary(s.truth, v) > 0.2 * r_eq ? 1 : 0;
+    }
+  }
+  const int removed = r.record["outliers_removed"].get<int>();
+  INFO(removed << " removed of " << n / 20 << " added, " << far << " of them farther than 0.2 r_eq from the surface");
+  CHECK(removed >= far);
+  CHECK(removed <= static_cast<int>(n / 20));
+  CHECK(far > static_cast<int>(n / 80));
+  CHECK(r.record["outlier_distance_rel"]["max"].get<double>() > 0.2);
+  CHECK(r.record["outlier_distance_rel"]["min"].get<double>() <= r.record["outlier_distance_rel"]["median"].get<double>());
   CHECK(r.record["triangles"].is_null());
   CHECK(r.polyhedron.num_faces() == s.truth.num_faces());
   CHECK(test::volume_error(r, s) <= 0.03);

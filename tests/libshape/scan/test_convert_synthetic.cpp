@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "convert_support.h"
 
@@ -100,4 +101,60 @@ TEST_CASE("convert: the bundled scans/ folder matches its truth files", "[conver
   WARN("bundled scans: " << exact << " of " << eligible << " eligible rocks with the exact face count (" << n << " scans)");
   REQUIRE(n >= 10);
   CHECK(exact >= 0.9 * eligible);
+}
+
+TEST_CASE("convert: the default refines a rock that the 15 degree segmentation under-fits", "[convert]") {
+  // A 28-sided prism (13 degree creases between its sides), coarsely triangulated, with 0.1 % r_eq of
+  // noise: at 15 degrees the growing merges neighbouring sides, and the fit is farther from the scan
+  // than the scan's own hull. The default goes to finer segmentations until it is as close as the hull.
+  std::vector<Vec3> corners;
+  for (int k = 0; k < 28; ++k)
+    for (double z : {-0.02, 0.02}) corners.emplace_back(0.025 * std::cos(2 * M_PI * k / 28), 0.025 * std::sin(2 * M_PI * k / 28), z);
+  const ConvexPolyhedron truth = ConvexPolyhedron::from_points(corners);
+  REQUIRE(truth.num_faces() == 30);
+  scan::TriangleMesh mesh = test::exact_scan(truth, 6);
+  Rng rng(28);
+  for (Vec3& v : mesh.vertices) v += 1e-3 * truth.r_eq() * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+  test::TempDir dir;
+  const std::string path = dir.file("prism.stl");
+  scan::write_binary_stl(mesh, path);
+
+  scan::ConvertOptions at15;
+  at15.angle_deg = 15;
+  const scan::ConvertResult coarse = scan::convert_scan(path, at15);
+  INFO("15 degrees: " << coarse.polyhedron.num_faces() << " faces, rms " << coarse.record["rms_rel"] << ", hull "
+                      << coarse.record["hull_rms_rel"]);
+  CHECK(coarse.record["selection"]["rule"] == "angle");
+  CHECK(coarse.polyhedron.num_faces() < 30);
+  CHECK(coarse.record["rms_rel"].get<double>() > coarse.record["hull_rms_rel"].get<double>());
+
+  const scan::ConvertResult fine = scan::convert_scan(path, {});
+  INFO("default: " << fine.polyhedron.num_faces() << " faces, rms " << fine.record["rms_rel"] << ", angle "
+                   << fine.record["segmentation"]["angle_deg"]);
+  CHECK(fine.record["selection"]["rule"] == "fidelity");
+  CHECK(fine.record["selection"]["target_met"].get<bool>());
+  CHECK(fine.record["segmentation"]["angle_deg"].get<double>() < 15);
+  CHECK(fine.polyhedron.num_faces() == 30);
+  CHECK(fine.record["rms_rel"].get<double>() <= fine.record["hull_rms_rel"].get<double>());
+  CHECK(std::abs(fine.polyhedron.volume() - truth.volume()) <= 0.01 * truth.volume());
+
+  // Capped at 20 faces it cannot get there: a warning names the fit's rms and the hull's.
+  scan::ConvertOptions capped;
+  capped.max_faces = 20;
+  const scan::ConvertResult few = scan::convert_scan(path, capped);
+  CHECK(few.polyhedron.num_faces() <= 20);
+  CHECK_FALSE(few.record["selection"]["target_met"].get<bool>());
+  auto text = [](double x) {
+    std::ostringstream s;
+    s.precision(3);
+    s << x;
+    return s.str();
+  };
+  bool named = false;
+  for (const auto& w : few.record["warnings"]) {
+    const std::string s = w.get<std::string>();
+    named = named || (s.find("misses the target") != std::string::npos && s.find(text(few.record["rms_rel"].get<double>())) != std::string::npos &&
+                      s.find("hull's " + text(few.record["hull_rms_rel"].get<double>())) != std::string::npos);
+  }
+  CHECK(named);
 }

@@ -65,8 +65,8 @@ int run(Args& args) {
   opt.max_faces = static_cast<int>(args.integer("max-faces", 40));
   if (auto t = args.value("tolerance")) opt.tolerance = parse_number(*t, "--tolerance");
   opt.min_face_fraction = args.number("min-face-fraction", 0.005);
-  opt.angle_deg = args.number("angle", 15.0);
-  opt.compare_hull = args.flag("compare-hull");
+  if (auto a = args.value("angle")) opt.angle_deg = parse_number(*a, "--angle");
+  args.flag("compare-hull");  // accepted for old scripts: the hull's figures are always written
   const bool html = args.flag("html");
   const bool quiet = args.flag("quiet");
   args.finish();
@@ -75,7 +75,7 @@ int run(Args& args) {
   if (opt.max_faces < 4 || opt.max_faces > 1000) throw CliError("--max-faces: expected 4..1000, got " + std::to_string(opt.max_faces));
   if (opt.tolerance && !(*opt.tolerance > 0 && *opt.tolerance < 1)) throw CliError("--tolerance: expected 0 < REL < 1 (relative to r_eq)");
   if (!(opt.min_face_fraction >= 0 && opt.min_face_fraction < 0.2)) throw CliError("--min-face-fraction: expected 0 <= F < 0.2");
-  if (!(opt.angle_deg >= 2 && opt.angle_deg <= 45)) throw CliError("--angle: expected 2..45 degrees");
+  if (opt.angle_deg && !(*opt.angle_deg >= 2 && *opt.angle_deg <= 45)) throw CliError("--angle: expected 2..45 degrees");
 
   std::vector<std::string> failures;
   const std::vector<std::string> files = expand_inputs(args.positionals(), failures);
@@ -84,7 +84,9 @@ int run(Args& args) {
   set.provenance = io::make_provenance();
   nlohmann::json options = {{"units", opt.units}, {"max_faces", opt.max_faces},
                             {"tolerance", opt.tolerance ? nlohmann::json(*opt.tolerance) : nlohmann::json(nullptr)},
-                            {"min_face_fraction", opt.min_face_fraction}, {"angle_deg", opt.angle_deg}};
+                            {"min_face_fraction", opt.min_face_fraction},
+                            {"angle_deg", opt.angle_deg ? nlohmann::json(*opt.angle_deg) : nlohmann::json(nullptr)},
+                            {"default_tolerance", scan::kDefaultToleranceRel}};
   set.provenance["command"] = "convert";
   set.provenance["options"] = options;
   nlohmann::json sources = nlohmann::json::array(), records = nlohmann::json::array();
@@ -138,20 +140,23 @@ int run(Args& args) {
 const Command kConvert{
     "convert", "convert scans (meshes, point clouds) into convex polyhedra",
     "usage: ballast convert INPUT... --out DIR [--units m|mm|auto] [--max-faces N] [--tolerance REL]\n"
-    "                       [--min-face-fraction F] [--angle DEG] [--compare-hull] [--html] [--quiet]\n\n"
+    "                       [--min-face-fraction F] [--angle DEG] [--html] [--quiet]\n\n"
     "INPUT: scan files (STL ascii/binary, OBJ, PLY, OFF through assimp; PCD, faceless PLY, XYZ text as point\n"
     "clouds), folders (all scan files inside) or quoted globs. Per input: weld by position, repair and orient,\n"
-    "report holes and non-manifold edges (clouds: statistical outlier removal, normal estimation); grow planar\n"
-    "regions; fit a least-squares plane per region; merge near-coplanar planes; intersect the half-spaces; drop\n"
-    "faces below F of the surface (default 0.005) and the smallest until at most N remain (default 40).\n"
-    "--units auto (default) reads a file whose bounding-box diagonal exceeds 2 as millimetres, else metres.\n"
-    "--tolerance: the coarsest segmentation whose rms distance is at most REL times r_eq (angle DEG, default 15,\n"
-    "shrinking by 0.75 per try). Writes DIR/<stem>.off, DIR/shapes.shapes.json (all, with provenance) and\n"
-    "DIR/convert.json: per input: input, units, units_inferred, triangles or points, holes, nonmanifold_edges,\n"
-    "faces, vertices, volume_scan_m3 (closed meshes), volume_hull_m3, volume_poly_m3, r_eq_m (of the polyhedron),\n"
-    "hausdorff_rel and rms_rel (scan/polyhedron distances over r_eq), convexity (scan/hull volume), seconds,\n"
-    "warnings; a failed input has input and error. --compare-hull adds hull_rms_rel, hull_hausdorff_rel.\n"
-    "--html writes DIR/index.html: scan and polyhedron side by side per rock. Exit code 1 if any input failed.\n",
+    "report holes and non-manifold edges (clouds: outlier removal, normal estimation); grow planar regions;\n"
+    "fit a least-squares plane per region, or for rough rocks cluster the surface into planes; intersect the\n"
+    "half-spaces; drop faces below F of the surface (default 0.005) and the smallest until at most N remain\n"
+    "(default 40). The number of faces is chosen by fidelity: the coarsest fit (region growing from 15 degrees\n"
+    "down by 0.75 per try, then clustering into 6..N planes) whose rms distance to the scan is at most the\n"
+    "scan's convex hull's and at most 0.03 r_eq; a rock whose best fit misses that gets a warning naming both.\n"
+    "--tolerance REL instead: the coarsest segmentation (angle DEG or 15, shrinking by 0.75 per try) whose rms is\n"
+    "at most REL r_eq. --angle DEG alone: that one segmentation. --units auto (default) reads a file whose\n"
+    "bounding-box diagonal exceeds 2 as millimetres, else metres. Writes DIR/<stem>.off, DIR/shapes.shapes.json\n"
+    "(all, with provenance) and DIR/convert.json (one record per input: faces, volumes, r_eq_m, rms_rel and\n"
+    "hausdorff_rel of the polyhedron and hull_rms_rel, hull_hausdorff_rel of the hull, over r_eq; selection;\n"
+    "outliers removed and their distance; warnings; a failed input has input and error: docs/convert.md).\n"
+    "--html writes DIR/index.html: scan and polyhedron side by side per rock. Exit code 1 if any input failed.\n"
+    "(--compare-hull is accepted and changes nothing: the hull's figures are always written.)\n",
     run,
     {"compare-hull", "html", "quiet"}};
 

@@ -45,13 +45,14 @@ FitResult fit_polyhedron(const TriangleMesh& mesh, const Segmentation& seg, cons
 // same small-face and max_faces pruning. Deterministic.
 FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const Segmentation& seg, const FitParams& params);
 
-// The samples it clusters (triangles or points, or the segmentation's cells for very large scans) with
-// their unit normals and centroids: prepared once for several clusterings of one scan.
+// The samples it clusters with their unit normals and centroids, prepared once for several clusterings
+// of one scan: the triangles (or points) if there are at most max_samples, else the segmentation's
+// cells (fit_polyhedron_by_clustering(mesh, seg, params) takes cells above 200k).
 struct ClusterSamples {
   std::vector<PlaneMoments> moments;
   std::vector<Vec3> normal, mean;
 };
-ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg);
+ClusterSamples cluster_samples(const TriangleMesh& mesh, const Segmentation& seg, size_t max_samples);
 FitResult fit_polyhedron_by_clustering(const TriangleMesh& mesh, const ClusterSamples& samples,
                                        const FitParams& params);
 

@@ -11,9 +11,16 @@ namespace ballast::scan {
 // The points (and normals, if the file has them) of a PCD file. io::IoError naming the file on failure.
 TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings);
 
-// Statistical outlier removal (PCL StatisticalOutlierRemoval: k neighbours, mean distance beyond
-// mean + stddev_mult * sigma); then normals by PCA of k neighbours (PCL NormalEstimation), turned
-// away from the centroid. Returns the number of points removed.
-int clean_point_cloud(TriangleMesh& cloud, int k_neighbours = 16, double stddev_mult = 2.0);
+// Outlier removal, then normals by PCA of k neighbours (PCL NormalEstimation), turned away from the
+// centroid. A point is an outlier if it is isolated (its mean distance to its k nearest neighbours
+// exceeds spacing_factor times the median of that over the cloud) and its neighbours are not: it floats
+// apart from the surface (details in read_point_cloud.cpp). A clean cloud loses nothing. (PCL's
+// statistical rule, beyond mean + 2 sigma of the neighbour distances, takes the tail of any cloud: 1-4 %
+// of clean ones.)
+struct CloudCleaning {
+  int removed = 0;
+  std::vector<double> removed_distance;  // each removed point's distance to the nearest kept one, file units
+};
+CloudCleaning clean_point_cloud(TriangleMesh& cloud, int k_neighbours = 16, double spacing_factor = 2.0);
 
 }  // namespace ballast::scan

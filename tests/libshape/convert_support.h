@@ -9,6 +9,7 @@
 #include "ballast/shape/scan/convert_scan.h"
 #include "ballast/shape/scan/fidelity.h"
 #include "ballast/shape/scan/repair_mesh.h"
+#include "ballast/shape/scan/segment_planes.h"
 #include "ballast/shape/scan/synthetic_scan.h"
 #include "test_io_support.h"
 
@@ -85,6 +86,13 @@ inline ConvexPolyhedron box(const Vec3& half, const Vec3& centre = Vec3::Zero())
     corners.push_back(centre +
                       Vec3(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(), i & 4 ? half.z() : -half.z()));
   return ConvexPolyhedron::from_points(corners);
+}
+
+// segment_planes with its default parameters for a rock of size r_eq.
+inline scan::Segmentation segment(const scan::TriangleMesh& mesh, double r_eq) {
+  scan::SegmentParams sp;
+  sp.r_eq = r_eq;
+  return scan::segment_planes(mesh, sp);
 }
 
 inline std::string shared_scans_dir() { return std::string(BALLAST_SHARED_DIR) + "/scans"; }

@@ -316,8 +316,9 @@ ConvertResult convert_scan(const std::string& path, const ConvertOptions& option
   for (const auto& w : best.fit.warnings) warnings.push_back(w);
   if (chosen.rule == "fidelity" && !chosen.target_met)
     warnings.push_back("rms_rel " + fmt(best_fid.rms / r_eq) + " misses the target " + fmt(chosen.target_rms / r_eq) +
-                       " (the convex hull's " + fmt(hull_fid.rms / r_eq) + ", at most " + fmt(kDefaultToleranceRel) +
-                       "): no fit with at most " + std::to_string(options.max_faces) + " faces reaches it");
+                       " (the lower of the convex hull's " + fmt(hull_fid.rms / r_eq) + " and the tolerance " +
+                       fmt(kDefaultToleranceRel) + "): no fit with at most " + std::to_string(options.max_faces) +
+                       " faces reaches it");
   else if (best_fid.rms > hull_fid.rms)
     warnings.push_back("rms_rel " + fmt(best_fid.rms / r_eq) + " is worse than the scan's convex hull's " +
                        fmt(hull_fid.rms / r_eq));

@@ -46,6 +46,15 @@ void check_planes_exact(const std::vector<scan::FittedPlane>& planes, const Conv
   }
 }
 
+// The box of kHalf around kCentre, its exact scan (n x n triangles per face half) and segmentation.
+struct BoxScan {
+  ConvexPolyhedron box;
+  scan::TriangleMesh mesh;
+  scan::Segmentation seg;
+  explicit BoxScan(int n)
+      : box(test::box(kHalf, kCentre)), mesh(test::exact_scan(box, n)), seg(test::segment(mesh, box.r_eq())) {}
+};
+
 double keep_distance(const scan::Segmentation& seg, const scan::FitParams& params) {
   return std::max(params.trim_sigmas * seg.noise, 0.5 * seg.distance);  // as fit_polyhedron sets it
 }
@@ -160,11 +169,9 @@ TEST_CASE("keep_face_making_planes: redundant planes go, the rest follow the fac
 TEST_CASE("fit_region_planes: exact planes back, a face split by a hole merged", "[convert][scan]") {
   const ConvexPolyhedron box = test::box(kHalf, kCentre);
   scan::TriangleMesh mesh = test::exact_scan(box, 40);
-  scan::SegmentParams sp;
-  sp.r_eq = box.r_eq();
   const scan::FitParams params;
   {
-    const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+    const scan::Segmentation seg = test::segment(mesh, box.r_eq());
     int merged = -1;
     const auto planes = scan::fit_region_planes(mesh, seg, params, keep_distance(seg, params), merged);
     CHECK(merged == 0);
@@ -179,7 +186,7 @@ TEST_CASE("fit_region_planes: exact planes back, a face split by a hole merged",
     kept.push_back(mesh.triangles[t]);
   }
   mesh.triangles = kept;
-  const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+  const scan::Segmentation seg = test::segment(mesh, box.r_eq());
   REQUIRE(seg.regions.size() == 7);
   int merged = -1;
   const auto planes = scan::fit_region_planes(mesh, seg, params, keep_distance(seg, params), merged);
@@ -188,40 +195,32 @@ TEST_CASE("fit_region_planes: exact planes back, a face split by a hole merged",
 }
 
 TEST_CASE("refine_planes_over_cells: a missing face comes back from the unexplained cells", "[convert][scan]") {
-  const ConvexPolyhedron box = test::box(kHalf, kCentre);
-  const scan::TriangleMesh mesh = test::exact_scan(box, 40);
-  scan::SegmentParams sp;
-  sp.r_eq = box.r_eq();
+  const BoxScan b(40);
   const scan::FitParams params;
-  const scan::Segmentation seg = scan::segment_planes(mesh, sp);
   int merged = 0;
   std::vector<scan::FittedPlane> planes =
-      scan::fit_region_planes(mesh, seg, params, keep_distance(seg, params), merged);
+      scan::fit_region_planes(b.mesh, b.seg, params, keep_distance(b.seg, params), merged);
   REQUIRE(planes.size() == 6);
   planes.erase(planes.begin() + 2);
-  scan::refine_planes_over_cells(seg, params, keep_distance(seg, params), planes);
-  check_planes_exact(planes, box, 1e-9);
+  scan::refine_planes_over_cells(b.seg, params, keep_distance(b.seg, params), planes);
+  check_planes_exact(planes, b.box, 1e-9);
 }
 
 TEST_CASE("drop_unsupported_faces: a chamfer the scan does not have goes", "[convert][scan]") {
-  const ConvexPolyhedron box = test::box(kHalf, kCentre);
-  const scan::TriangleMesh mesh = test::exact_scan(box, 40);
-  scan::SegmentParams sp;
-  sp.r_eq = box.r_eq();
-  const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+  const BoxScan b(40);
   const scan::FitParams params;
   // Two chamfers: one narrower than a surfel cell, one 8 mm wide with no scan on it.
-  for (double leg : {0.5 * seg.cell, 0.008}) {
-    std::vector<scan::FittedPlane> planes = fitted(box.planes());
+  for (double leg : {0.5 * b.seg.cell, 0.008}) {
+    std::vector<scan::FittedPlane> planes = fitted(b.box.planes());
     planes.push_back(fitted({corner_cut(leg)})[0]);
     auto poly = scan::intersect_planes(planes);
     REQUIRE(poly);
     REQUIRE(poly->num_faces() == 7);
     scan::keep_face_making_planes(*poly, planes);
-    CHECK(scan::drop_unsupported_faces(seg, keep_distance(seg, params), *poly, planes) == 1);
+    CHECK(scan::drop_unsupported_faces(b.seg, keep_distance(b.seg, params), *poly, planes) == 1);
     CHECK(poly->num_faces() == 6);
-    CHECK(poly->volume() == Approx(box.volume()).epsilon(1e-12));
-    check_planes_exact(planes, box, 1e-12);
+    CHECK(poly->volume() == Approx(b.box.volume()).epsilon(1e-12));
+    check_planes_exact(planes, b.box, 1e-12);
   }
 }
 
@@ -291,9 +290,7 @@ TEST_CASE("fit_polyhedron: known solids' exact scans give their planes and faces
   for (const auto& [name, truth] : solids) {
     INFO(name);
     const scan::TriangleMesh mesh = test::exact_scan(truth, 30);
-    scan::SegmentParams sp;
-    sp.r_eq = truth.r_eq();
-    const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+    const scan::Segmentation seg = test::segment(mesh, truth.r_eq());
     const scan::FitParams params;
     // The regions' robust planes are the faces' planes (edge samples trimmed).
     int merged = 0;
@@ -312,9 +309,7 @@ TEST_CASE("fit_polyhedron: known solids' exact scans give their planes and faces
 TEST_CASE("explained_fraction: a face moved off the scan is not explained", "[convert][scan]") {
   const ConvexPolyhedron box = test::box(kHalf, kCentre);
   const scan::TriangleMesh mesh = test::exact_scan(box, 40);
-  scan::SegmentParams sp;
-  sp.r_eq = box.r_eq();
-  const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+  const scan::Segmentation seg = test::segment(mesh, box.r_eq());
   const double whole = scan::explained_fraction(seg, box);
   CHECK(whole > 0.9);  // all but the cells across the edges
   // The +x face pushed out by twice the segmentation's distance: its cells (40 mm x 30 mm of the 108 cm^2

@@ -55,9 +55,7 @@ TEST_CASE("PlaneMoments::fit: a plane and the rms of points off it", "[convert][
 TEST_CASE("segment_planes: the exact scan of a box gives its six faces", "[convert][scan]") {
   const ConvexPolyhedron box = test::box(kBoxHalf, kBoxCentre);
   const scan::TriangleMesh mesh = test::exact_scan(box, 20);
-  scan::SegmentParams sp;
-  sp.r_eq = box.r_eq();
-  const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+  const scan::Segmentation seg = test::segment(mesh, box.r_eq());
   REQUIRE(seg.regions.size() == 6);
   std::vector<int> matched(6, 0);
   for (const auto& region : seg.regions) {
@@ -71,7 +69,7 @@ TEST_CASE("segment_planes: the exact scan of a box gives its six faces", "[conve
     // A region holds cells of its face only: at most the face's area.
     CHECK(region.moments.weight <= box.face_area(f) * (1 + 1e-9));
     for (int c : region.cells)
-      CHECK(seg.cell_normal[c].dot(region.plane.n) >= std::cos(sp.angle_deg * M_PI / 180) - 1e-12);
+      CHECK(seg.cell_normal[c].dot(region.plane.n) >= std::cos(scan::SegmentParams{}.angle_deg * M_PI / 180) - 1e-12);
   }
   for (int f = 0; f < 6; ++f) CHECK(matched[f] == 1);
   // The summed weight is the surface area; a noise-free scan has no noise, so the growing distance is
@@ -97,9 +95,7 @@ TEST_CASE("segment_planes: the noise estimate follows the surface noise", "[conv
     Rng rng(5);
     const double sigma = (k + 1) * 1e-3 * box.r_eq();
     for (Vec3& v : mesh.vertices) v += sigma * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
-    scan::SegmentParams sp;
-    sp.r_eq = box.r_eq();
-    const scan::Segmentation seg = scan::segment_planes(mesh, sp);
+    const scan::Segmentation seg = test::segment(mesh, box.r_eq());
     CHECK(seg.regions.size() == 6);
     estimate[k] = seg.noise / (sigma / std::sqrt(2.0));
     CHECK(estimate[k] > 0.6);

@@ -175,7 +175,13 @@ Selection select_by_fidelity(const Fitting& f, double hull_rms) {
     SegmentParams sp = f.segment;
     sp.angle_deg = angle;
     const Segmentation seg = segment_planes(f.mesh, sp);
-    pool.push_back(measured(f, fit_polyhedron(f.mesh, seg, f.fit), seg, angle, 0));
+    try {
+      pool.push_back(measured(f, fit_polyhedron(f.mesh, seg, f.fit), seg, angle, 0));
+    } catch (const GeometryError&) {
+      // Regions that even the support planes cannot close: the clustering fits are the candidates.
+      try_clustering(seg, angle, 0.0);
+      break;
+    }
     if ((s.target_met = qualifies(pool.back()))) break;
     if (attempt == 0) first = seg;
     if (!doubtful(pool.back(), f.hull)) continue;
@@ -184,7 +190,8 @@ Selection select_by_fidelity(const Fitting& f, double hull_rms) {
   }
   // Planar all through but never as close as the hull (a clean cloud of a polyhedral rock, whose hull
   // is nearly exact): the clustering fits too, on the first segmentation.
-  if (!s.target_met && !ladder_done) try_clustering(*first, kFirstAngleDeg, pool.front().explained);
+  if (!s.target_met && !ladder_done && first) try_clustering(*first, kFirstAngleDeg, pool.front().explained);
+  if (pool.empty()) throw GeometryError("neither the planar regions nor clustered planes bound a polyhedron");
   s.candidates = static_cast<int>(pool.size());
   if (s.target_met) {
     s.best = std::move(pool.back());

@@ -95,6 +95,4 @@ inline scan::Segmentation segment(const scan::TriangleMesh& mesh, double r_eq) {
   return scan::segment_planes(mesh, sp);
 }
 
-inline std::string shared_scans_dir() { return std::string(BALLAST_SHARED_DIR) + "/scans"; }
-
 }  // namespace ballast::test

@@ -16,16 +16,18 @@ const char* to_string(Phase p) {
   return "?";
 }
 
-ControlProgram ControlProgram::to_peak(double peak_N, double speed, double hold_s, int cycles, double low_fraction) {
+ControlProgram ControlProgram::to_peak(double peak_N, double speed, double hold_s, int cycles, double low_fraction,
+                                       double unload_speed) {
   using K = ControlSegment::Kind;
+  const double back = unload_speed > 0.0 ? unload_speed : speed;
   ControlProgram p;
   p.segments.push_back({K::load_to, speed, peak_N, 0.0, 0.0});
   if (hold_s > 0.0) p.segments.push_back({K::hold, speed, peak_N, 0.0, hold_s});
   for (int c = 0; c < cycles; ++c) {
-    p.segments.push_back({K::unload_to, speed, low_fraction * peak_N, 0.0, 0.0});
+    p.segments.push_back({K::unload_to, back, low_fraction * peak_N, 0.0, 0.0});
     p.segments.push_back({K::load_to, speed, peak_N, 0.0, 0.0});
   }
-  p.segments.push_back({K::unload_to, speed, 0.0, 0.0, 0.0});
+  p.segments.push_back({K::unload_to, back, 0.0, 0.0, 0.0});
   return p;
 }
 
@@ -45,6 +47,16 @@ void ControlProgram::validate() const {
 }
 
 PlateController::PlateController(ControlProgram program) : program_(std::move(program)) { program_.validate(); }
+
+PlateController PlateController::with_program(ControlProgram program) const {
+  program.validate();
+  if (current_ >= program.segments.size()) throw std::logic_error("with_program: the other program is shorter");
+  for (std::size_t i = 0; i <= current_ && i < program_.segments.size(); ++i)
+    if (program.segments[i].kind != program_.segments[i].kind) throw std::logic_error("with_program: segments differ in kind");
+  PlateController c = *this;
+  c.program_ = std::move(program);
+  return c;
+}
 
 bool PlateController::segment_done(const ControlSegment& s, double travel, double force, double time) const {
   switch (s.kind) {

@@ -80,8 +80,8 @@ void Simulation::step() {
     // falling counts as available to the blow-up guard from their first step.
     update_energy();
   }
-  estimate_areas = world_.step % settings_.dt_check_every == 0 || check_next_;
-  check_next_ = false;
+  estimate_areas = world_.step % settings_.dt_check_every == 0 || world_.time_step_check_pending;
+  world_.time_step_check_pending = false;
   for (const auto& s : stages_)
     if (world_.step % s->every == 0) s->run(*this);
   world_.time_s += world_.dt_s;

@@ -96,6 +96,7 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
     o.pod(w.step);
     o.pod(w.dt_s);
     o.pod(w.next_id);
+    o.pod<std::uint8_t>(w.time_step_check_pending);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
                      e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J, e.placed_J})
@@ -215,6 +216,7 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   w.step = in.pod<std::int64_t>();
   w.dt_s = in.pod<double>();
   w.next_id = in.pod<std::int64_t>();
+  w.time_step_check_pending = in.pod<std::uint8_t>() != 0;
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,
                     &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J, &e.plastic_J,

@@ -76,6 +76,7 @@ config::Schema hummel_schema(HummelSettings& s) {
       .number("deposit_kv_N_m3", &s.deposit_kv_N_m3, "N/m^3", "stiffness cap of every material while filling", pos)
       .seed("seed", &s.seed, "packing seed: rock order and rotations (the command line's --seed)")
       .number("plate_speed_m_s", &s.plate_speed_m_s, "m/s", "crosshead speed while loading and unloading", pos)
+      .number("unload_speed_m_s", &s.unload_speed_m_s, "m/s", "crosshead speed while unloading (0: plate_speed_m_s)", nonneg)
       .number("load_damping", &s.load_damping, "1", "Cundall damping while loading", Range::fraction())
       .numbers("peak_forces_N", &s.peak_forces_N, "N", "peak forces, one loading each from the filled pack", {0.0, 2e6, true, false})
       .number("hold_s", &s.hold_s, "s", "hold each peak force this long before unloading (force servo)", nonneg)

@@ -112,3 +112,30 @@ TEST_CASE("Hummel: a peak the sample cannot reach is an input error, not a run f
   const HummelPack pack = fill_hummel(rocks(2), s);
   CHECK_THROWS_WITH(run_hummel(pack.pack, s), Catch::Contains("cannot be reached before the plate meets the base"));
 }
+
+TEST_CASE("Hummel: lower peaks branched off one loading give the runs to each peak, bit for bit", "[sim][hummel][slow]") {
+  HummelSettings s = small();
+  s.peak_forces_N = {12e3, 6e3};
+  const HummelPack pack = fill_hummel(rocks(3), s);
+  const HummelResult shared = run_hummel_shared(pack.pack, s);
+  const HummelResult separate = run_hummel(pack.pack, s);
+  REQUIRE(shared.peaks.size() == 2);
+  for (size_t p = 0; p < 2; ++p) {
+    INFO("peak " << s.peak_forces_N[p]);
+    const LoadTestResult &a = shared.peaks[p].test, &b = separate.peaks[p].test;
+    CHECK(shared.peaks[p].peak_target_N == s.peak_forces_N[p]);
+    REQUIRE(a.curve.size() == b.curve.size());
+    bool same = true;
+    for (size_t i = 0; i < a.curve.size(); ++i)
+      same = same && a.curve[i].plate_m == b.curve[i].plate_m && a.curve[i].force_N == b.curve[i].force_N &&
+             a.curve[i].time_s == b.curve[i].time_s && a.curve[i].phase == b.curve[i].phase;
+    CHECK(same);
+    CHECK(a.breaks.size() == b.breaks.size());
+    CHECK(a.final_plate_m == b.final_plate_m);
+    CHECK(a.loading_work_J == b.loading_work_J);
+    CHECK(a.unloading_work_J == b.unloading_work_J);
+    CHECK(shared.peaks[p].psd_after.passing_percent == separate.peaks[p].psd_after.passing_percent);
+  }
+  // The lower peak's loading branch is the start of the higher one's.
+  CHECK(shared.peaks[1].test.curve[10].force_N == shared.peaks[0].test.curve[10].force_N);
+}

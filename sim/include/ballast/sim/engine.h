@@ -85,7 +85,7 @@ class Simulation {
   void request_contact_rebuild() { ++world_.topology_version; }
   // The next step estimates contact areas and checks the critical time step (e.g. after a break:
   // small fragments in deep contacts are much stiffer for their mass than their parent).
-  void request_time_step_check() { check_next_ = true; }
+  void request_time_step_check() { world_.time_step_check_pending = true; }
   void update_energy();  // recomputes the stored energies of the ledger from the current state
 
   // Shared between the stages of a step:
@@ -97,7 +97,6 @@ class Simulation {
 
  private:
   std::vector<std::string> notices_;
-  bool check_next_ = false;
   std::uint64_t dt_checked_version_ = ~0ull;
   World world_;
   EngineSettings settings_;

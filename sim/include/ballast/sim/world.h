@@ -60,6 +60,9 @@ class World {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  // The next step checks the critical time step whatever the step count (set after a break: small
+  // fragments in deep contacts are much stiffer for their mass than their parent).
+  bool time_step_check_pending = false;
   EnergyLedger energy;
   // Bumped whenever bodies are added, removed or replaced: the broad phase rebuilds, and every
   // contact keyed on a body that no longer exists is dropped.

@@ -45,9 +45,10 @@ struct ControlProgram {
   double release_speed_factor = 5.0;
 
   // Load to `peak` at `speed`, optionally hold it for `hold_s`, run `cycles` unload–reload cycles
-  // between low_fraction × peak and the peak, then unload to zero.
+  // between low_fraction × peak and the peak, then unload to zero; unloading at `unload_speed`
+  // (0: the loading speed).
   static ControlProgram to_peak(double peak_N, double speed_m_s, double hold_s = 0.0, int cycles = 0,
-                                double low_fraction = 0.1);
+                                double low_fraction = 0.1, double unload_speed_m_s = 0.0);
   void validate() const;  // InputError for an impossible program
 };
 
@@ -67,6 +68,9 @@ class PlateController {
     return program_.frame_stiffness_N_m > 0.0 ? travel_m + force_N / program_.frame_stiffness_N_m : travel_m;
   }
   const ControlProgram& program() const { return program_; }
+  // This controller's state (segment, clock, crosshead, deepest travel) running another program whose
+  // segments up to the current one have the same kinds (a lower peak of the same test).
+  PlateController with_program(ControlProgram program) const;
 
  private:
   bool segment_done(const ControlSegment& s, double travel_m, double force_N, double time_s) const;

@@ -44,6 +44,9 @@ struct HummelSettings {
   std::uint64_t seed = 1;               // rock order and rotations
   // Loading: the press program (control/plate_controller.h) for each peak force.
   double plate_speed_m_s = 0.2;
+  // Unloading is mostly elastic recovery: twice the loading speed changes the unloading branch by
+  // 0.1-0.2 mm and saves a quarter of the steps (docs/hummel.md). 0: the loading speed.
+  double unload_speed_m_s = 0.4;
   double load_damping = 0.8;
   std::vector<double> peak_forces_N = {30e3};  // the peer script's Fmax
   double hold_s = 0.0;                  // hold each peak force this long before unloading
@@ -96,6 +99,11 @@ struct HummelResult {
 // Loads the filled pack to each peak force in turn, each from the same filled pack. Throws InputError
 // when a peak cannot be reached before the plate meets the base.
 HummelResult run_hummel(const io::ShapeSet& pack, const HummelSettings& s, const Observers& observers = {});
+// The same results with one loading: the pack is loaded to the highest peak, and the unloading from
+// each lower peak branches off it where that peak is reached (a copy of the simulation continues
+// there) — the loading branch up to a peak is the same for every higher peak. Observers see the main
+// loading ("load to F kN") and each branch ("unload from F kN") as stages.
+HummelResult run_hummel_shared(const io::ShapeSet& pack, const HummelSettings& s, const Observers& observers = {});
 
 // The world of the test: the tube and base of steel, the pack of rock, and the plate 1 mm above the
 // highest rock (returned id), with the settings' materials, pair law and contact model.

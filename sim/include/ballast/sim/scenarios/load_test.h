@@ -42,6 +42,45 @@ LoadTestResult run_load_test(Simulation& sim, std::int64_t plate_id, PlateContro
                              const std::vector<BreakEvent>* events, const LoadTestOptions& options,
                              const Observers& observers, const std::string& target_text = "the target");
 
+// The same loop one iteration at a time, so that a loading can be forked: a copy of its state bound
+// to a copy of the simulation continues exactly as the original would (the Hummel test's lower peaks
+// branch off the loading to the highest one, hummel.h's run_hummel_shared).
+class LoadTest {
+ public:
+  LoadTest(Simulation& sim, std::int64_t plate_id, PlateController controller, const std::vector<BreakEvent>* events,
+           LoadTestOptions options, Observers observers, std::string target_text);
+  // This loading's state (curve so far, controller, counters) bound to another simulation `sim`
+  // holding a copy of the original's world, with its own crushing events `events` (a copy too) and
+  // `controller` (the original's state with another program, PlateController::with_program).
+  LoadTest(const LoadTest& original, Simulation& sim, PlateController controller, const std::vector<BreakEvent>* events,
+           Observers observers);
+  // The plate's travel and force the next iteration starts from.
+  double travel_m() const;
+  double force_N() const;
+  const PlateController& controller() const { return ctl_; }
+  // One iteration: record, let the controller decide, step. False once the program has ended (or an
+  // observer stopped it); then result() is complete.
+  bool iterate();
+  const LoadTestResult& result() const { return r_; }
+  LoadTestResult take_result();
+
+ private:
+  Body& plate();
+  Simulation* sim_;
+  std::int64_t plate_id_;
+  int plate_index_ = -1;
+  PlateController ctl_;
+  const std::vector<BreakEvent>* events_;
+  LoadTestOptions o_;
+  Observers observers_;
+  std::string target_;
+  LoadTestResult r_;
+  double z0_ = 0.0, stiffness_ = 0.0, d_prev_ = 0.0, f_prev_ = 0.0, wall_s_ = 0.0;
+  std::int64_t k_ = 0;
+  bool done_ = false;
+  std::size_t events_seen_ = 0;
+};
+
 // The normal stiffness of the body's current contacts, Σ k_v A (N/m), from the last time-step check's
 // contact patches (0 when none were measured).
 double contact_stiffness_N_m(const World& w, int body);

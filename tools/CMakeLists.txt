@@ -8,8 +8,16 @@ target_include_directories(ballast_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/out
 target_link_libraries(ballast_output PUBLIC ballast::sim ballast::shape)
 ballast_target_defaults(ballast_output)
 
+# tools/campaign: where a calibration's runs go (threads, MPI ranks) and its journal.
+file(GLOB_RECURSE BALLAST_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/campaign/src/*.cpp)
+add_library(ballast_campaign STATIC ${BALLAST_CAMPAIGN_SOURCES})
+add_library(ballast::campaign ALIAS ballast_campaign)
+target_include_directories(ballast_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/campaign/include)
+target_link_libraries(ballast_campaign PUBLIC ballast::sim MPI::MPI_CXX Threads::Threads)
+ballast_target_defaults(ballast_campaign)
+
 file(GLOB_RECURSE BALLAST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ballast/*.cpp)
 add_executable(ballast ${BALLAST_CLI_SOURCES})
-target_link_libraries(ballast PRIVATE ballast::output ballast::sim ballast::shape nlohmann_json::nlohmann_json
+target_link_libraries(ballast PRIVATE ballast::campaign ballast::output ballast::sim ballast::shape nlohmann_json::nlohmann_json
                                       tomlplusplus::tomlplusplus)
 ballast_target_defaults(ballast)

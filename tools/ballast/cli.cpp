@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 namespace ballast::cli {
 
@@ -102,6 +103,33 @@ long parse_integer(const std::string& text, const std::string& what) {
   if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
     throw CliError(what + ": expected an integer, got '" + text + "'");
   return x;
+}
+
+std::vector<double> parse_forces(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double scale = 0.0;
+    std::string num = item;
+    if (num.size() > 2 && (num.ends_with("kN") || num.ends_with("kn"))) {
+      scale = 1e3;
+      num.resize(num.size() - 2);
+    } else if (num.size() > 2 && (num.ends_with("MN") || num.ends_with("mn"))) {
+      scale = 1e6;
+      num.resize(num.size() - 2);
+    } else if (num.size() > 1 && (num.ends_with("N") || num.ends_with("n"))) {
+      scale = 1.0;
+      num.resize(num.size() - 1);
+    }
+    if (scale == 0.0)
+      throw CliError(what + ": give each force with its unit, like 30kN or 30000N, got '" + item + "'");
+    const double v = parse_number(num, what);
+    if (!(v > 0.0)) throw CliError(what + ": expected positive forces like 30kN,60kN, got '" + item + "'");
+    out.push_back(v * scale);
+  }
+  if (out.empty()) throw CliError(what + ": expected a list of forces like 30kN,60kN");
+  return out;
 }
 
 }  // namespace ballast::cli

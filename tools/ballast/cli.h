@@ -49,6 +49,8 @@ void require_output_dir(const std::string& path);
 // Parses a finite double / an integer, naming `what` in the error.
 double parse_number(const std::string& text, const std::string& what);
 long parse_integer(const std::string& text, const std::string& what);
+// A list of forces, each with its unit ("30kN,60kN", "500N", "1MN"), in N; `what` names the option.
+std::vector<double> parse_forces(const std::string& text, const std::string& what);
 
 struct Command {
   const char* name;

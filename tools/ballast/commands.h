@@ -16,6 +16,8 @@ extern const Command kCrushTest;
 extern const Command kHummel;
 extern const Command kReportIndex;
 extern const Command kConfigKeys;
+extern const Command kCalibrate;
+extern const Command kMakeRecording;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 
 }  // namespace ballast::cli

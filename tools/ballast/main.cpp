@@ -15,7 +15,7 @@ namespace {
 
 using ballast::cli::Command;
 
-const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kReportIndex, &ballast::cli::kConfigKeys};
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kMakeRecording, &ballast::cli::kCalibrate, &ballast::cli::kReportIndex, &ballast::cli::kConfigKeys};
 
 void print_overview(std::ostream& os) {
   os << "ballast " << BALLAST_VERSION
@@ -23,7 +23,7 @@ void print_overview(std::ostream& os) {
         "usage: ballast <command> [options]    ballast <command> --help    ballast --version\n\ncommands:\n";
   for (const Command* c : kCommands) {
     os << "  " << c->name;
-    for (size_t i = std::strlen(c->name); i < 14; ++i) os << ' ';
+    for (size_t i = std::strlen(c->name); i < 16; ++i) os << ' ';
     os << c->summary << "\n";
   }
   os << "\nUnits are SI (metres, kilograms, seconds, newtons) unless an option says otherwise.\n";

@@ -1,5 +1,6 @@
 #include "ballast/sim/calibrate/features.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -80,6 +81,45 @@ std::vector<double> curve_features(const std::vector<CurvePoint>& c, double peak
     out.insert(out.end(), passing.begin(), passing.end());
   }
   return out;
+}
+
+std::vector<double> sensor_covariance(const std::vector<CurvePoint>& c, double peak_N, const FeatureSpec& spec,
+                                      double force_sd_N, double displacement_sd_m, double psd_sd_percent) {
+  // The local slope dF/dtravel of a branch around force F: a straight line through the samples of the
+  // branch within +-2 % of the peak of F (at least its two neighbours).
+  auto slope_at = [&](double F, bool unloading) {
+    const double band = 0.02 * peak_N;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (const auto& p : c) {
+      if (p.unloading != unloading || std::abs(p.force_N - F) > band) continue;
+      sx += p.travel_m, sy += p.force_N, sxx += p.travel_m * p.travel_m, sxy += p.travel_m * p.force_N;
+      ++n;
+    }
+    const double den = n * sxx - sx * sx;
+    if (n < 3 || !(std::abs(den) > 0)) return std::nan("");
+    return std::abs((n * sxy - sx * sy) / den);
+  };
+  std::vector<double> sd;
+  std::vector<bool> travel;
+  auto crossing_sd = [&](double F, bool unloading) {
+    const double k = slope_at(F, unloading);
+    const double f = std::isfinite(k) && k > 0 ? force_sd_N / k : 0.0;
+    return std::sqrt(f * f + displacement_sd_m * displacement_sd_m);
+  };
+  const double seat_sd = crossing_sd(spec.seating_fraction * peak_N, false);
+  for (double q : spec.load_levels) sd.push_back(crossing_sd(q * peak_N, false)), travel.push_back(true);
+  sd.push_back(displacement_sd_m), travel.push_back(true);  // the largest travel: the sensor's own error
+  for (double q : spec.unload_levels) sd.push_back(crossing_sd(q * peak_N, true)), travel.push_back(true);
+  for (size_t i = 0; i < spec.sieves_mm.size(); ++i) sd.push_back(psd_sd_percent), travel.push_back(false);
+  const size_t n = sd.size();
+  std::vector<double> cov(n * n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    cov[i * n + i] = sd[i] * sd[i];
+    for (size_t j = 0; j < n; ++j)
+      if (travel[i] && travel[j]) cov[i * n + j] += seat_sd * seat_sd;
+  }
+  return cov;
 }
 
 std::vector<CurvePoint> curve_points(const Recording& r) {

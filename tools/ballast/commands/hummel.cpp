@@ -19,32 +19,6 @@ namespace {
 
 // "30kN,60kN" or "30000N" -> newtons. A force needs its unit: a bare number is refused (30 could mean
 // 30 N or 30 kN).
-std::vector<double> parse_forces(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double scale = 0.0;
-    std::string num = item;
-    if (num.size() > 2 && (num.ends_with("kN") || num.ends_with("kn"))) {
-      scale = 1e3;
-      num.resize(num.size() - 2);
-    } else if (num.size() > 2 && (num.ends_with("MN") || num.ends_with("mn"))) {
-      scale = 1e6;
-      num.resize(num.size() - 2);
-    } else if (num.size() > 1 && (num.ends_with("N") || num.ends_with("n"))) {
-      scale = 1.0;
-      num.resize(num.size() - 1);
-    }
-    if (scale == 0.0)
-      throw CliError("--peak-force: give each force with its unit, like 30kN or 30000N, got '" + item + "'");
-    const double v = parse_number(num, "--peak-force");
-    if (!(v > 0.0)) throw CliError("--peak-force: expected positive forces like 30kN,60kN, got '" + item + "'");
-    out.push_back(v * scale);
-  }
-  if (out.empty()) throw CliError("--peak-force: expected a list of forces like 30kN,60kN");
-  return out;
-}
 
 // "1,2,3" -> seeds.
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
@@ -145,7 +119,7 @@ int run(Args& args) {
   }
   if (speed_check && seeds.size() < 2)
     throw CliError("--speed-check compares with the scatter between packing seeds: give --seeds with at least two");
-  if (peaks) s.peak_forces_N = parse_forces(*peaks);
+  if (peaks) s.peak_forces_N = parse_forces(*peaks, "--peak-force");
   if (speed) s.plate_speed_m_s = parse_number(*speed, "--speed");
   if (no_crush) s.mechanisms.crushing = false;
   s.seed = seeds.front();

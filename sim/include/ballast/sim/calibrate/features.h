@@ -46,6 +46,13 @@ std::vector<Feature> feature_list(const FeatureSpec& spec);
 std::vector<double> curve_features(const std::vector<CurvePoint>& curve, double peak_N, const FeatureSpec& spec,
                                    const std::vector<double>& passing_percent = {});
 
+// The covariance (row-major, n x n, m^2 and %^2) of a recording's features from its sensors' noise: a
+// force error sd_F moves a crossing by sd_F / slope (the branch's local slope there), the displacement
+// error adds sd_d; the seating point's own shift moves every travel feature alike (a fully correlated
+// term); PSD features get psd_sd.
+std::vector<double> sensor_covariance(const std::vector<CurvePoint>& curve, double peak_N, const FeatureSpec& spec,
+                                      double force_sd_N, double displacement_sd_m, double psd_sd_percent);
+
 std::vector<CurvePoint> curve_points(const Recording& r);
 // A simulated curve as a press records it (crosshead travel; holding counts as loading).
 std::vector<CurvePoint> curve_points(const LoadTestResult& t);

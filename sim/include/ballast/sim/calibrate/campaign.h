@@ -1,0 +1,82 @@
+// The calibration campaign (docs/calibrate.md): batches of runs, each batch decided from the results
+// of the ones before, so that the same results give the same campaign — on one core, on many, over
+// MPI, or replayed from a journal after a crash.
+//
+//   1 design     a maximin Latin hypercube over the whole box of the free parameters (in [0,1]^p,
+//                linear or logarithmic per parameter), every point run on every packing seed
+//   2 scatter    the best point so far run on extra packs: the scatter between packs, measured
+//   3 zoom       a Latin hypercube over the box that holds the posterior
+//   4 posterior  points drawn from the posterior
+//   5 best       the posterior's mode, run on every packing seed (its curves are kept)
+// Between batches a quadratic response surface per feature (fitted to the seed-mean features) stands
+// in for the simulator, and the posterior is integrated by quasi-Monte Carlo importance sampling of
+// it (uniform prior over the box); NLopt's BOBYQA polishes the mode. The misfit of a feature vector
+// y_sim (mean over n seeds) against the recording's y_rec is Gaussian with covariance
+//   Σ = blockdiag_r(C_rr)        the recording's pack is another pack (one per recording)
+//     + C / n                    the mean of the n simulated packs is off by the same draw for all
+//     + S                        the sensors' noise (features.h sensor_covariance)
+//     + diag(e²)                 the response surface's leave-one-out error (not for real runs)
+// where C is the covariance between packs, measured on the scatter packs (statistics.h).
+#pragma once
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ballast/sim/calibrate/evaluation.h"
+#include "ballast/sim/calibrate/problem.h"
+
+namespace ballast::sim {
+
+// Runs a batch of tasks (in any order, anywhere) and fills `results` in the tasks' order; calls
+// `done(i)` from the calling thread as task i finishes.
+using TaskRunner = std::function<void(const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+                                      const std::function<void(size_t)>& done)>;
+
+struct CampaignProgress {
+  std::string stage;
+  size_t runs_done = 0, runs_total = 0;
+  double best_chi2_per_dof = 0.0;  // the best seed-mean misfit so far (NaN before any)
+  double elapsed_s = 0.0, eta_s = 0.0;
+};
+
+struct ParameterEstimate {
+  std::string key;
+  double best = 0.0;             // the posterior's mode (the best fit)
+  double median = 0.0, lo95 = 0.0, hi95 = 0.0;
+  double interval_fraction = 0.0;  // the 95 % interval's width over the whole range (in the parameter's scale)
+  bool determined = false;       // interval_fraction <= 0.8
+};
+
+struct PointRecord {
+  std::string stage;
+  std::vector<double> values;
+  std::vector<std::uint64_t> seeds;
+  std::vector<EvaluationResult> runs;  // one per seed
+  bool ok = false;
+  std::vector<double> mean_features;
+  double chi2 = 0.0;  // against the recordings with the final noise (NaN when a run failed)
+};
+
+struct CampaignResult {
+  std::vector<ParameterEstimate> parameters;
+  std::vector<std::vector<double>> correlation;
+  std::vector<PointRecord> points;
+  size_t best_point = 0;                    // the "best" stage's point in `points`
+  std::vector<double> recording_features;   // y_rec, all recordings
+  std::vector<double> scatter_sd;           // sqrt(diag C)
+  std::vector<double> sensor_sd, surrogate_sd;
+  double shrinkage = 0.0;
+  int scatter_packs = 0;
+  nlohmann::json misfit;                    // by phase and in total at the best fit: chi2, dof, p-value
+  nlohmann::json posterior;                 // samples for the pair plots, the boxes, effective sample size
+  std::vector<std::string> notices;
+};
+
+CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runner,
+                            const std::function<void(const CampaignProgress&)>& progress = {});
+
+// The number of runs the campaign will ask for (for progress lines and budgets).
+size_t campaign_runs(const CalibrationProblem& p);
+
+}  // namespace ballast::sim

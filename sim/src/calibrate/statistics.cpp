@@ -1,0 +1,147 @@
+#include "ballast/sim/calibrate/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ballast::sim::stats {
+
+std::uint64_t SplitMix::next() {
+  std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+double SplitMix::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+std::vector<std::vector<double>> maximin_lhs(size_t n, const Box& box, std::uint64_t seed, int tries) {
+  const size_t p = box.dim();
+  SplitMix rng(seed);
+  std::vector<std::vector<double>> best;
+  double best_d = -1.0;
+  for (int t = 0; t < tries; ++t) {
+    std::vector<std::vector<double>> u(n, std::vector<double>(p));
+    for (size_t d = 0; d < p; ++d) {
+      std::vector<size_t> perm(n);
+      for (size_t i = 0; i < n; ++i) perm[i] = i;
+      for (size_t i = n; i > 1; --i) std::swap(perm[i - 1], perm[rng.next() % i]);  // Fisher–Yates
+      for (size_t i = 0; i < n; ++i) u[i][d] = (static_cast<double>(perm[i]) + rng.uniform()) / static_cast<double>(n);
+    }
+    double dmin = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        double s = 0;
+        for (size_t d = 0; d < p; ++d) s += (u[i][d] - u[j][d]) * (u[i][d] - u[j][d]);
+        dmin = std::min(dmin, s);
+      }
+    if (dmin > best_d) best_d = dmin, best = std::move(u);
+  }
+  for (auto& x : best)
+    for (size_t d = 0; d < p; ++d) x[d] = box.lo[d] + x[d] * (box.hi[d] - box.lo[d]);
+  return best;
+}
+
+std::vector<double> halton(std::uint64_t i, const Box& box, std::uint64_t seed) {
+  static const int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71};
+  const size_t p = box.dim();
+  SplitMix rng(seed);
+  std::vector<double> x(p);
+  for (size_t d = 0; d < p; ++d) {
+    const int b = primes[d % 20];
+    double f = 1.0, r = 0.0;
+    for (std::uint64_t k = i; k > 0; k /= b) {
+      f /= b;
+      r += f * static_cast<double>(k % b);
+    }
+    r += rng.uniform();
+    r -= std::floor(r);
+    x[d] = box.lo[d] + r * (box.hi[d] - box.lo[d]);
+  }
+  return x;
+}
+
+Eigen::RowVectorXd Surrogate::basis(const std::vector<double>& x) const {
+  const size_t n = quadratic_ ? quadratic_terms(p_) : 1 + p_;
+  Eigen::RowVectorXd b(n);
+  size_t k = 0;
+  b[k++] = 1.0;
+  for (size_t i = 0; i < p_; ++i) b[k++] = x[i] - 0.5;
+  if (quadratic_)
+    for (size_t i = 0; i < p_; ++i)
+      for (size_t j = i; j < p_; ++j) b[k++] = (x[i] - 0.5) * (x[j] - 0.5);
+  return b;
+}
+
+void Surrogate::fit(const std::vector<std::vector<double>>& x, const Eigen::MatrixXd& y) {
+  p_ = x.empty() ? 0 : x.front().size();
+  const size_t n = x.size();
+  // A quadratic needs some points to spare for its leave-one-out error to mean anything.
+  quadratic_ = n >= quadratic_terms(p_) + 3;
+  Eigen::MatrixXd a(n, quadratic_ ? quadratic_terms(p_) : 1 + p_);
+  for (size_t i = 0; i < n; ++i) a.row(i) = basis(x[i]);
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> qr(a);
+  coef_ = qr.solve(y);
+  // Leave-one-out residuals e_i / (1 - h_ii) with the hat matrix H = A (A^T A)^+ A^T.
+  const Eigen::MatrixXd pinv = qr.pseudoInverse();
+  const Eigen::MatrixXd resid = y - a * coef_;
+  loo_ = Eigen::VectorXd::Zero(y.cols());
+  for (size_t i = 0; i < n; ++i) {
+    const double h = a.row(i).dot(pinv.col(i));
+    const double s = 1.0 / std::max(1.0 - h, 1e-3);
+    for (Eigen::Index f = 0; f < y.cols(); ++f) loo_[f] += resid(i, f) * resid(i, f) * s * s;
+  }
+  loo_ = (loo_ / std::max<double>(1.0, static_cast<double>(n))).cwiseSqrt();
+}
+
+Eigen::VectorXd Surrogate::predict(const std::vector<double>& x) const { return (basis(x) * coef_).transpose(); }
+
+ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x) {
+  ShrunkCovariance out;
+  const Eigen::Index n = x.rows(), m = x.cols();
+  out.samples = static_cast<int>(n);
+  out.cov = Eigen::MatrixXd::Zero(m, m);
+  if (n < 2) return out;
+  const Eigen::RowVectorXd mean = x.colwise().mean();
+  const Eigen::MatrixXd c = x.rowwise() - mean;
+  Eigen::VectorXd sd(m);
+  for (Eigen::Index j = 0; j < m; ++j) sd[j] = std::sqrt(c.col(j).squaredNorm() / static_cast<double>(n - 1));
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
+  for (Eigen::Index j = 0; j < m; ++j)
+    if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
+  // Schäfer & Strimmer (2005), target "D": the variances kept, the correlations shrunk towards zero
+  // with the intensity that minimises the expected squared error, estimated from the data.
+  double num = 0, den = 0;
+  Eigen::MatrixXd r = Eigen::MatrixXd::Identity(m, m);
+  const double nn = static_cast<double>(n);
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      const Eigen::VectorXd w = z.col(i).cwiseProduct(z.col(j));
+      const double wbar = w.mean();
+      const double rij = nn / (nn - 1.0) * wbar;
+      const double var = nn / std::pow(nn - 1.0, 3) * (w.array() - wbar).square().sum();
+      r(i, j) = r(j, i) = rij;
+      num += var;
+      den += rij * rij;
+    }
+  out.intensity = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 1.0;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = 0; j < m; ++j)
+      out.cov(i, j) = (i == j ? 1.0 : (1.0 - out.intensity) * r(i, j)) * sd[i] * sd[j];
+  return out;
+}
+
+double weighted_quantile(std::vector<std::pair<double, double>> vw, double q) {
+  if (vw.empty()) return std::nan("");
+  std::sort(vw.begin(), vw.end());
+  double total = 0;
+  for (const auto& [v, w] : vw) total += w;
+  double acc = 0;
+  for (const auto& [v, w] : vw) {
+    acc += w;
+    if (acc >= q * total) return v;
+  }
+  return vw.back().first;
+}
+
+}  // namespace ballast::sim::stats

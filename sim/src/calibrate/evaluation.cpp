@@ -65,7 +65,7 @@ EvaluationResult result_from_json(const nlohmann::json& j) {
 
 io::ShapeSet pack_for_seed(const CalibrationProblem& p, std::uint64_t seed, const std::string& cache_dir) {
   const std::string file =
-      cache_dir.empty() ? "" : cache_dir + "/pack_" + std::to_string(seed) + "_" + p.fingerprint() + ".shapes.json";
+      cache_dir.empty() ? "" : cache_dir + "/pack_" + std::to_string(seed) + "_" + p.pack_fingerprint() + ".shapes.json";
   if (!file.empty() && fs::exists(file)) return io::read_shape_set(file);
   HummelSettings s = p.settings;
   s.seed = seed;

@@ -25,7 +25,8 @@ std::vector<Feature> feature_list(const FeatureSpec& spec) {
   out.push_back({"max", "peak", 1.0});
   for (size_t i = 0; i < spec.unload_levels.size(); ++i) {
     const double q = spec.unload_levels[i];
-    out.push_back({"unload_" + level_text(q), i + 1 == spec.unload_levels.size() ? "permanent" : "unloading", q});
+    const bool last = i + 1 == spec.unload_levels.size();
+    out.push_back({(last ? "unload_" : "recovery_") + level_text(q), last ? "permanent" : "unloading", q});
   }
   for (double s : spec.sieves_mm) out.push_back({"psd_" + level_text(s), "psd", s});
   return out;
@@ -62,7 +63,8 @@ std::vector<double> curve_features(const std::vector<CurvePoint>& c, double peak
     if (c[i].unloading && first_unload == c.size()) first_unload = i;
   }
   out.push_back(dmax - seat);
-  for (double q : spec.unload_levels) {
+  for (size_t k = 0; k < spec.unload_levels.size(); ++k) {
+    const double q = spec.unload_levels[k];
     const double F = q * peak_N;
     double d = std::nan("");
     for (size_t i = std::max<size_t>(first_unload, 1); i < c.size(); ++i)
@@ -74,7 +76,9 @@ std::vector<double> curve_features(const std::vector<CurvePoint>& c, double peak
       }
     if (!std::isfinite(d))
       throw InputError("curve features: the unloading never falls to " + level_text(q) + " of the peak");
-    out.push_back(d - seat);
+    // The recovery from the largest travel (elastic: independent of how far the pack compacted), and
+    // for the lowest level the permanent set from the seating point.
+    out.push_back(k + 1 == spec.unload_levels.size() ? d - seat : dmax - d);
   }
   if (!spec.sieves_mm.empty()) {
     if (passing.size() != spec.sieves_mm.size()) throw InputError("curve features: no sieve analysis for the PSD features");
@@ -92,7 +96,7 @@ std::vector<double> sensor_covariance(const std::vector<CurvePoint>& c, double p
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int n = 0;
     for (const auto& p : c) {
-      if (p.unloading != unloading || std::abs(p.force_N - F) > band) continue;
+      if (p.unloading != unloading || !(std::abs(p.force_N - F) < band)) continue;
       sx += p.travel_m, sy += p.force_N, sxx += p.travel_m * p.travel_m, sxy += p.travel_m * p.force_N;
       ++n;
     }
@@ -110,7 +114,13 @@ std::vector<double> sensor_covariance(const std::vector<CurvePoint>& c, double p
   const double seat_sd = crossing_sd(spec.seating_fraction * peak_N, false);
   for (double q : spec.load_levels) sd.push_back(crossing_sd(q * peak_N, false)), travel.push_back(true);
   sd.push_back(displacement_sd_m), travel.push_back(true);  // the largest travel: the sensor's own error
-  for (double q : spec.unload_levels) sd.push_back(crossing_sd(q * peak_N, true)), travel.push_back(true);
+  for (size_t k = 0; k < spec.unload_levels.size(); ++k) {
+    const bool last = k + 1 == spec.unload_levels.size();
+    const double c_sd = crossing_sd(spec.unload_levels[k] * peak_N, true);
+    // A recovery (max - crossing) does not move with the seating point; the max's own error adds.
+    sd.push_back(last ? c_sd : std::sqrt(c_sd * c_sd + displacement_sd_m * displacement_sd_m));
+    travel.push_back(last);
+  }
   for (size_t i = 0; i < spec.sieves_mm.size(); ++i) sd.push_back(psd_sd_percent), travel.push_back(false);
   const size_t n = sd.size();
   std::vector<double> cov(n * n, 0.0);

@@ -56,6 +56,25 @@ std::vector<std::string> CalibrationProblem::feature_names() const {
 
 std::size_t CalibrationProblem::feature_count() const { return features().size(); }
 
+namespace {
+
+std::string fnv_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
+
+std::string CalibrationProblem::pack_fingerprint() const {
+  HummelSettings s = settings;
+  s.peak_forces_N = {1.0};
+  nlohmann::json j = {{"settings", hummel_schema(s).echo()}, {"rock_count", rock_count}, {"shapes_file", shapes_file}};
+  return fnv_hex(j.dump());
+}
+
 std::string CalibrationProblem::fingerprint() const {
   nlohmann::json j;
   HummelSettings s = settings;
@@ -67,12 +86,8 @@ std::string CalibrationProblem::fingerprint() const {
   j["rock_count"] = rock_count;
   j["shapes_file"] = shapes_file;
   for (const auto& p : parameters) j["parameters"].push_back({p.key, p.min, p.max, p.log_scale});
-  const std::string text = j.dump();
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  j["features"] = feature_names();
+  return fnv_hex(j.dump());
 }
 
 void prepare_recording(RecordingInput& r, const FeatureSpec& spec, double psd_noise_percent) {
@@ -140,6 +155,9 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
   p.rock_count = c.integer("rock_count", p.rock_count, ce, 1);
   if (p.rock_count > 100000) c.fail(c.node("rock_count"), "rock_count", "expected at most 100000 rocks");
   p.shapes_file = c.text("shapes", "", ce);
+  p.pack_cache = c.text("pack_cache", "", ce);
+  if (!p.pack_cache.empty() && p.pack_cache.front() != '/' && path.find('/') != std::string::npos)
+    p.pack_cache = path.substr(0, path.find_last_of('/') + 1) + p.pack_cache;  // relative to the config
   p.design_points = stage_points(c, "design_points", ce);
   p.zoom_points = stage_points(c, "zoom_points", ce);
   p.posterior_points = stage_points(c, "posterior_points", ce);

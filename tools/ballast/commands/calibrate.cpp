@@ -46,7 +46,7 @@ int run(Args& args) {
   campaign::MpiSession mpi(nullptr, nullptr);
   sim::CalibrationProblem p = sim::read_calibration(*config, args.positionals());
   const std::string dir = *out;
-  const std::string pack_dir = dir + "/packs";
+  const std::string pack_dir = p.pack_cache.empty() ? dir + "/packs" : p.pack_cache;
   campaign::PackStore packs(p, pack_dir);
   const campaign::TaskFunction task = campaign::evaluation_task(p, packs);
   if (mpi.active() && mpi.rank() > 0) {

@@ -6,9 +6,11 @@
 // a pack lies, not on its material, so every travel is measured from there.
 //   load_q      travel from seating to where the loading branch first reaches q x peak (q < 1)
 //   max         the largest travel (where the press reverses)
-//   unload_q    travel from seating where the unloading branch first falls to q x peak; the lowest
-//               level (5 % by default) stands for the permanent set (the tail to zero force is the
-//               last rocks losing contact, which is ill-conditioned)
+//   recovery_q  the recovery from the largest travel to where the unloading branch first falls to
+//               q x peak (elastic: it does not carry the scatter of how far the pack compacted)
+//   unload_q    for the lowest unloading level (5 % by default): travel from seating there, the
+//               permanent set (the tail to zero force is the last rocks losing contact, which is
+//               ill-conditioned)
 //   psd_<mm>    % passing a sieve after the test (when the recording has a sieve analysis)
 // Travel is the press's (the crosshead's; equal to the plate's with a rigid frame), in metres.
 #pragma once
@@ -34,7 +36,7 @@ struct CurvePoint {
 };
 
 struct Feature {
-  std::string name;   // "load_0.3", "max", "unload_0.05", "psd_16"
+  std::string name;   // "load_0.3", "max", "recovery_0.5", "unload_0.05", "psd_16"
   std::string phase;  // loading_low, loading_middle, loading_high, peak, unloading, permanent, psd
   double level = 0.0;  // q, or the sieve in mm
 };

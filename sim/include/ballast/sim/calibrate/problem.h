@@ -45,6 +45,7 @@ struct CalibrationProblem {
   std::vector<std::uint64_t> scatter_seeds = {3, 4, 5, 6};  // extra packs run once, to measure the scatter
   long rock_count = 150;                // rocks generated per seed (22/32 mm equant, the generator's defaults)
   std::string shapes_file;              // or these rocks (a .shapes.json), cycled to fill
+  std::string pack_cache;               // where packs are kept (empty: DIR/packs); campaigns may share it
   int design_points = 0;                // stage 1 (Latin hypercube over the whole box); 0: 4p + 4
   int zoom_points = 0;                  // stage 2 (Latin hypercube over the posterior's box); 0: 3p + 3
   int posterior_points = 0;             // stage 3 (drawn from the posterior); 0: 2p + 2
@@ -67,6 +68,9 @@ struct CalibrationProblem {
   // What identifies the campaign's results: the scenario settings, parameters, seeds, rocks. A journal
   // written for another fingerprint is refused on --resume.
   std::string fingerprint() const;
+  // What identifies a pack: the scenario's fixed settings and the rocks (not the free parameters, not
+  // the peaks), so that campaigns on the same device and rocks share their packs.
+  std::string pack_fingerprint() const;
 };
 
 // Reads calib.toml and the recordings (InputError "file:line: ..." for any bad input).

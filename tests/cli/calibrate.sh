@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# End-to-end: `ballast calibrate` on a recording made by `ballast make-recording` with a hidden,
+# non-default stiffness (another packing seed, sensor noise, mm and kN, semicolons and decimal
+# commas), on the small device (60 mm sample, 8 kN) so that it runs in a few minutes:
+#   - the campaign writes its whole output set and its 95 % interval holds the hidden k_v;
+#   - kill -9 in mid-campaign, then --resume, gives the same calibration.json numbers;
+#   - mpirun -np 2 gives the same numbers as the serial campaign;
+#   - bad recordings and configs are one line and exit 2, and nothing in DIR is lost.
+set -euo pipefail
+ballast=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$src/tests/cli/lib/expect_bad.sh"
+. "$src/tests/cli/lib/resources.sh"
+
+cat > "$tmp/truth.toml" <<'EOF'
+[hummel]
+sample_height_m = 0.06
+tube_height_m = 0.4
+fill_height_m = 0.15
+rock_kv_N_m3 = 8e10
+EOF
+"$ballast" make-recording --config "$tmp/truth.toml" --count 60 --peak-force 8kN --seed 101 --force-noise-N 15 \
+  --samples 1500 --out "$tmp/rec/lab_8kN.csv" > "$tmp/make.log" || fail "make-recording: $(cat "$tmp/make.log")"
+[ -s "$tmp/rec/lab_8kN.truth.json" ] || fail "no answer key beside the recording"
+grep -q '^time \[s\];displacement \[mm\];force \[kN\]$' "$tmp/rec/lab_8kN.csv" || fail "recording header"
+
+cat > "$tmp/calib.toml" <<EOF
+[calibration]
+seeds = [1, 2]
+scatter_seeds = [3, 4]
+rock_count = 60
+design_points = 6
+zoom_points = 4
+posterior_points = 3
+pack_cache = "packs"
+
+[scenario]
+sample_height_m = 0.06
+tube_height_m = 0.4
+fill_height_m = 0.15
+
+[[recording]]
+file = "rec/lab_8kN.csv"
+peak_force_N = 8000
+
+[[parameter]]
+key = "rock_kv_N_m3"
+min = 2e10
+max = 6e11
+scale = "log"
+EOF
+
+# An uninterrupted campaign.
+"$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/c" > "$tmp/c.log" 2>&1 ||
+  fail "calibrate: $(tail -n 3 "$tmp/c.log")"
+for f in calibration.json evaluations.csv report.html journal.jsonl best/peak_8kN_seed_1.csv best/peak_8kN_seed_2.csv; do
+  [ -s "$tmp/c/$f" ] || fail "calibrate: missing $f"
+done
+runs=$(grep -c '^calibrate: \[' "$tmp/c.log")
+python3 - "$tmp/c" "$runs" <<'EOT' || fail "calibration.json"
+import json, sys, csv
+d = sys.argv[1]
+assert int(sys.argv[2]) == 32, ("one progress line per run", sys.argv[2])
+j = json.load(open(d + "/calibration.json"))
+p = j["parameters"][0]
+assert p["key"] == "rock_kv_N_m3"
+assert p["lo95"] <= 8e10 <= p["hi95"], ("the hidden k_v 8e10 is outside the 95 % interval", p)
+assert p["lo95"] < p["best"] < p["hi95"]
+print("rock_kv_N_m3: best %.3g, 95 %% %.3g .. %.3g, determined %s" % (p["best"], p["lo95"], p["hi95"], p["determined"]))
+assert j["chi2_per_dof"] > 0 and j["misfit"]["by_phase"]["loading_low"]["dof"] == 2
+assert j["noise"]["scatter_packs"] == 4 and len(j["noise"]["features"]) == 8
+assert all(f["scatter_sd"] > 0 for f in j["noise"]["features"])
+rows = [r for r in csv.reader(l for l in open(d + "/evaluations.csv") if not l.startswith("#"))]
+assert rows[0][:4] == ["stage", "point", "seed", "rock_kv_N_m3"], rows[0]
+assert len(rows) - 1 == j["runs"] == 32
+EOT
+grep -q 'data-js-errors' "$tmp/c/report.html" || fail "report page"
+grep -c '<svg' "$tmp/c/report.html" | grep -q '^[3-9]' || fail "report plots"
+
+# Compare two calibration.json files on everything but the timing.
+same() {
+  python3 - "$1" "$2" <<'EOT'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for x in (a, b):
+    x.pop("timing")
+if a != b:
+    for k in a:
+        if a[k] != b.get(k):
+            print("differs:", k)
+    sys.exit(1)
+EOT
+}
+
+# kill -9 in mid-campaign, then --resume.
+"$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/k" > "$tmp/k.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ -f "$tmp/k/journal.jsonl" ] && [ "$(wc -l < "$tmp/k/journal.jsonl")" -ge 12 ] && break
+  sleep 0.2
+done
+kill -9 "$pid" 2>/dev/null || fail "the campaign ended before it could be killed"
+wait "$pid" 2>/dev/null || true
+[ ! -f "$tmp/k/calibration.json" ] || fail "a killed campaign left calibration.json"
+before=$(wc -l < "$tmp/k/journal.jsonl")
+"$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --resume "$tmp/k" > "$tmp/r.log" 2>&1 ||
+  fail "resume: $(tail -n 3 "$tmp/r.log")"
+grep -q "resuming from .* ($((before - 1)) runs in the journal)" "$tmp/r.log" || fail "resume line: $(head -n 3 "$tmp/r.log")"
+same "$tmp/c/calibration.json" "$tmp/k/calibration.json" || fail "resumed campaign differs from the uninterrupted one"
+expect_bad "a journal of an earlier campaign" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/k"
+
+# MPI: two ranks give the same numbers.
+if need_program mpirun openmpi-bin mpirun; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+    mpirun -np 2 "$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/m" > "$tmp/m.log" 2>&1 ||
+    fail "mpirun: $(tail -n 5 "$tmp/m.log")"
+  grep -q 'on 2 MPI ranks' "$tmp/m.log" || fail "mpirun did not spread the runs: $(head -n 2 "$tmp/m.log")"
+  same "$tmp/c/calibration.json" "$tmp/m/calibration.json" || fail "mpirun -np 2 differs from the serial campaign"
+fi
+
+# Bad recordings: one line, exit 2, nothing in DIR lost.
+mkdir -p "$tmp/keep"
+echo precious > "$tmp/keep/notes.txt"
+printf 'a,b\n1,2\n' > "$tmp/nohead.csv"
+expect_bad "nohead.csv:1:" calibrate "$tmp/nohead.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+sed '5s/;[^;]*$/;abc/' "$tmp/rec/lab_8kN.csv" > "$tmp/text.csv"
+expect_bad "text.csv:5:" calibrate "$tmp/text.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+python3 - "$tmp/rec/lab_8kN.csv" > "$tmp/loadonly.csv" <<'EOT'
+import sys
+lines = open(sys.argv[1]).read().splitlines()
+head, rows = lines[:2], lines[2:]
+peak = max(range(len(rows)), key=lambda i: float(rows[i].split(';')[2].replace(',', '.')))
+print('\n'.join(head + rows[:peak + 1]))
+EOT
+expect_bad "no unloading branch" calibrate "$tmp/loadonly.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+sed '2s/force \[kN\]/force [lbf]/' "$tmp/rec/lab_8kN.csv" > "$tmp/unit.csv"
+expect_bad "unit.csv:2: column 'force [lbf]'" calibrate "$tmp/unit.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+printf '[[parameter]]\nkey = "no_such_key"\nmin = 1\nmax = 2\n' > "$tmp/badkey.toml"
+expect_bad "not a numeric key" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/badkey.toml" --out "$tmp/keep"
+printf '[[parameter]]\nkey = "rock_kv_N_m3"\nmin = 5\nmax = 2\n' > "$tmp/badrange.toml"
+expect_bad "expected max > min" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/badrange.toml" --out "$tmp/keep"
+[ "$(cat "$tmp/keep/notes.txt")" = precious ] || fail "a refused calibration touched DIR"
+[ "$(ls "$tmp/keep")" = notes.txt ] || fail "a refused calibration wrote into DIR: $(ls "$tmp/keep")"
+test_done

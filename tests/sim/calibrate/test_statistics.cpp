@@ -1,0 +1,83 @@
+// The calibration's statistics against answers known exactly: stratified designs, a response surface
+// that reproduces a quadratic, a leave-one-out error that sees a missing term, correlations shrunk
+// as far as the data call for, weighted quantiles.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "ballast/sim/calibrate/statistics.h"
+
+using namespace ballast::sim::stats;
+
+TEST_CASE("a Latin hypercube has one point in every stratum of every axis, and is the same for the same seed", "[sim][calibrate]") {
+  const Box box{{0.2, 0.0, 0.5}, {0.6, 1.0, 0.75}};
+  const auto x = maximin_lhs(10, box, 42);
+  REQUIRE(x.size() == 10);
+  for (size_t d = 0; d < 3; ++d) {
+    std::vector<int> hits(10, 0);
+    for (const auto& p : x) {
+      const double u = (p[d] - box.lo[d]) / (box.hi[d] - box.lo[d]);
+      REQUIRE(u >= 0.0);
+      REQUIRE(u < 1.0);
+      ++hits[static_cast<size_t>(u * 10)];
+    }
+    for (int h : hits) CHECK(h == 1);
+  }
+  CHECK(maximin_lhs(10, box, 42) == x);
+  CHECK(maximin_lhs(10, box, 43) != x);
+}
+
+TEST_CASE("Halton points fill their box evenly", "[sim][calibrate]") {
+  const Box box = Box::unit(2);
+  int below = 0;
+  for (std::uint64_t i = 1; i <= 1000; ++i) {
+    const auto p = halton(i, box, 7);
+    if (p[0] < 0.5 && p[1] < 0.5) ++below;
+  }
+  CHECK(std::abs(below - 250) <= 10);  // a random sample would be off by about 14 (1 sd)
+}
+
+TEST_CASE("the response surface reproduces a quadratic exactly, and its leave-one-out error sees a cubic term", "[sim][calibrate]") {
+  const auto x = maximin_lhs(20, Box::unit(2), 1);
+  Eigen::MatrixXd y(20, 2);
+  for (int i = 0; i < 20; ++i) {
+    const double a = x[i][0], b = x[i][1];
+    y(i, 0) = 1 + 2 * a - 3 * b + 0.5 * a * b + 4 * b * b;
+    y(i, 1) = y(i, 0) + 5 * a * a * a;
+  }
+  Surrogate s;
+  s.fit(x, y);
+  CHECK(s.quadratic());
+  const auto p = s.predict({0.3, 0.8});
+  CHECK(p[0] == Approx(1 + 0.6 - 2.4 + 0.12 + 2.56).epsilon(1e-10));
+  CHECK(s.loo_rms()[0] < 1e-10);
+  CHECK(s.loo_rms()[1] > 1e-3);
+  // Too few points for a quadratic: a plane.
+  Surrogate lin;
+  lin.fit({x.begin(), x.begin() + 6}, y.topRows(6));
+  CHECK_FALSE(lin.quadratic());
+}
+
+TEST_CASE("correlations are shrunk hard when the data show none, and barely when they are strong", "[sim][calibrate]") {
+  SplitMix rng(5);
+  auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
+  Eigen::MatrixXd independent(8, 6), common(8, 6);
+  for (int i = 0; i < 8; ++i) {
+    const double z = normal();
+    for (int j = 0; j < 6; ++j) {
+      independent(i, j) = normal();
+      common(i, j) = 2.0 * (z + 0.05 * normal());
+    }
+  }
+  const auto a = shrunk_covariance(independent), b = shrunk_covariance(common);
+  CHECK(a.intensity > 0.5);
+  CHECK(b.intensity < 0.1);
+  CHECK(b.cov(0, 1) / std::sqrt(b.cov(0, 0) * b.cov(1, 1)) > 0.9);
+  // Variances are never shrunk.
+  CHECK(a.cov(2, 2) == Approx((independent.col(2).array() - independent.col(2).mean()).square().sum() / 7));
+}
+
+TEST_CASE("weighted quantiles", "[sim][calibrate]") {
+  CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 1}}, 0.5) == 2);
+  CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 5}}, 0.5) == 4);
+  CHECK(weighted_quantile({{3, 1}, {1, 1}}, 0.25) == 1);
+}

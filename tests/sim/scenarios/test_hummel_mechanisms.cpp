@@ -1,0 +1,107 @@
+// Each mechanism a Hummel config can switch on changes the curve the way physics says, on the same
+// filled pack (common random numbers): frame compliance adds F / k to the crosshead travel on both
+// branches; the elasto-plastic normal law keeps more permanent set and unloads more steeply; Weibull
+// strengths break the first rock at a lower force; a wall friction distinct from the rock's changes
+// the curve and shows in the settings.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "ballast/shape/generate/generator.h"
+#include "ballast/sim/calibrate/features.h"
+#include "ballast/sim/scenarios/hummel.h"
+
+using namespace ballast;
+using namespace ballast::sim;
+
+namespace {
+
+HummelSettings small() {
+  HummelSettings s;
+  s.sample_height_m = 0.06;
+  s.tube_height_m = 0.4;
+  s.fill_height_m = 0.15;
+  s.peak_forces_N = {10e3};
+  return s;
+}
+
+const HummelPack& pack() {
+  static const HummelPack p = [] {
+    generate::GeneratorSettings g;
+    g.count = 60;
+    g.seed = 4;
+    std::vector<ConvexPolyhedron> rocks;
+    for (auto& r : generate::generate_rocks(g)) rocks.push_back(std::move(r.shape));
+    return fill_hummel(rocks, small());
+  }();
+  return p;
+}
+
+struct Measured {
+  double load_half = 0, max = 0, recovery_half = 0, permanent = 0;  // crosshead travel from seating, m
+  double first_break_N = 0;  // the force of the first break (the peak when none)
+  LoadTestResult test;
+};
+
+Measured run(const HummelSettings& s) {
+  Measured m;
+  m.test = run_hummel(pack().pack, s).peaks.front().test;
+  FeatureSpec spec;
+  spec.load_levels = {0.5};
+  spec.unload_levels = {0.5, 0.05};
+  const auto f = curve_features(curve_points(m.test), 10e3, spec);
+  m.load_half = f[0], m.max = f[1], m.recovery_half = f[2], m.permanent = f[3];
+  m.first_break_N = m.test.breaks.empty() ? m.test.peak_force_N : m.test.breaks.front().force_N;
+  return m;
+}
+
+const Measured& base() {
+  static const Measured b = run(small());
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("Hummel: frame compliance adds F / k to the crosshead travel on both branches", "[sim][hummel][mechanisms][slow]") {
+  HummelSettings s = small();
+  s.frame_stiffness_N_m = 5e6;  // 2 mm at 10 kN
+  const Measured c = run(s);
+  for (const auto& smp : c.test.curve) REQUIRE(smp.crosshead_m - smp.plate_m == Approx(smp.force_N / 5e6).margin(1e-12));
+  // From the seating point (2 % of the peak: 0.04 mm of frame) the frame adds about 0.98 mm at half the
+  // peak and 1.96 mm at the peak; the pack's own travel changes too (the plate is slower while the
+  // frame stretches), so only the direction and the frame's share are asserted.
+  CHECK(c.load_half > base().load_half + 0.5e-3);
+  CHECK(c.max > base().max + 1.0e-3);
+  // Unloading: the frame gives back its 1 mm between the peak and half of it.
+  CHECK(c.recovery_half > base().recovery_half + 0.5e-3);
+}
+
+TEST_CASE("Hummel: the elasto-plastic normal law keeps more permanent set and unloads more steeply", "[sim][hummel][mechanisms][slow]") {
+  HummelSettings s = small();
+  s.mechanisms.normal_law = "elastoplastic";
+  s.mechanisms.set("unloading_stiffness_ratio", 4.0);
+  validate(s);
+  const Measured e = run(s);
+  CHECK(to_json(s)["mechanisms"].dump().find("elastoplastic") != std::string::npos);
+  CHECK(e.permanent > base().permanent);
+  CHECK(e.recovery_half < 0.7 * base().recovery_half);  // a 4x stiffer unloading recovers far less
+}
+
+TEST_CASE("Hummel: Weibull strengths break the first rock at a lower force", "[sim][hummel][mechanisms][slow]") {
+  HummelSettings s = small();
+  s.mechanisms.crush_criterion = "weibull";
+  s.mechanisms.set("weibull_m", 2.0);
+  validate(s);
+  const Measured w = run(s);
+  CHECK(to_json(s)["mechanisms"].dump().find("weibull") != std::string::npos);
+  REQUIRE_FALSE(w.test.breaks.empty());
+  CHECK(w.first_break_N < base().first_break_N);
+  CHECK(w.test.breaks.size() > base().test.breaks.size());
+}
+
+TEST_CASE("Hummel: a rock-steel friction distinct from the rock's changes the curve and shows in the settings", "[sim][hummel][mechanisms][slow]") {
+  HummelSettings s = small();
+  s.rock_steel_friction_deg = 5.0;
+  const Measured f = run(s);
+  CHECK(to_json(s)["rock_steel_friction_deg"].get<double>() == 5.0);
+  CHECK(std::abs(f.load_half - base().load_half) + std::abs(f.max - base().max) > 1e-5);
+}

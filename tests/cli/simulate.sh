@@ -109,9 +109,55 @@ expect_bad "checkpoint is damaged" simulate "$tmp/box.toml" --out "$tmp/r1" --re
 write_scene "$tmp/other.toml" ""; sed -i 's/lattice_columns = \[3, 3\]/lattice_columns = [2, 2]/' "$tmp/other.toml"
 sed -i 's/^kv = 2e9$/kv = 3e9/' "$tmp/other.toml"
 expect_bad "belongs to another scene" simulate "$tmp/other.toml" --out "$tmp/r2" --restart "$tmp/half/checkpoint.bin"
-# And the thread count changes nothing.
+# And the thread count changes nothing. 18 rocks are below every loop's parallel threshold: the
+# summary says the run was serial whatever --threads asked for.
 "$ballast" simulate "$tmp/box.toml" --out "$tmp/two" --threads 2 >/dev/null
 cmp -s "$tmp/run/checkpoint.bin" "$tmp/two/checkpoint.bin" || fail "two threads differ from one"
+python3 - "$tmp/two/summary.json" <<'EOT' || fail "threads in summary.json of a serial run"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["threads"] == 1 and s["threads_available"] == 2, (s["threads"], s["threads_available"])
+loops = s["parallel_loops"]
+assert loops["contact law"]["parallel_above"] == 256 and loops["integrate"]["parallel_above"] == 512, loops
+assert all(loops[k]["threads"] == 1 for k in ("contact law", "sum forces", "integrate")), loops
+assert loops["crushing"]["threads"] == 0, loops  # crushing is off: its loop never ran
+EOT
+# 530 rocks on a close lattice (neighbours' boxes overlap: thousands of candidate pairs), crushing
+# on: every loop runs on two threads, and the state after 40 steps is the one-thread run's.
+"$ballast" generate --count 530 --grading 8/11 --seed 3 --out "$tmp/many" >/dev/null
+cat > "$tmp/many.toml" <<EOT
+[run]
+steps = 40
+max_initial_overlap = 0.2
+[output]
+vtk = false
+[mechanisms]
+crushing = true
+[[material]]
+name = "rock"
+kv = 2e9
+ks = 2e5
+[[walls]]
+type = "plane"
+material = "rock"
+size = 0.2
+[[bodies]]
+file = "$tmp/many/rocks.shapes.json"
+material = "rock"
+lattice_spacing = 0.012
+lattice_origin = [-0.054, -0.054, 0.008]
+lattice_columns = [10, 10]
+EOT
+for n in 1 2; do "$ballast" simulate "$tmp/many.toml" --out "$tmp/many$n" --threads $n >/dev/null; done
+cmp -s "$tmp/many1/checkpoint.bin" "$tmp/many2/checkpoint.bin" || fail "530 rocks: two threads differ from one"
+python3 - "$tmp/many1/summary.json" "$tmp/many2/summary.json" <<'EOT' || fail "threads in summary.json of a parallel run"
+import json, sys
+one, two = (json.load(open(f)) for f in sys.argv[1:])
+assert one["particles"] == 530 and one["steps"] == 40
+for s, n in ((one, 1), (two, 2)):
+    assert s["threads"] == n, s["threads"]
+    assert all(l["threads"] == n for l in s["parallel_loops"].values()), s["parallel_loops"]
+EOT
 
 # Bad scenes: one line naming the file, line and key; exit code 2; no output directory written.
 expect_bad_scene() {  # $1 scene, $2 expected text

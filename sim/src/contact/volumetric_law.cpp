@@ -73,8 +73,9 @@ class VolumetricLaw final : public Stage {
     const bool plastic = w.contact_model.normal->plastic();
     if (plastic) plastic_.assign(nc, 0.0);
     if (areas) w.contact_patches.assign(nc, ContactPatch{});
-#pragma omp parallel for schedule(dynamic, 16) if (nc > 256)
+#pragma omp parallel for schedule(dynamic, 16) if (nc > kParallelAboveContacts)
     for (int k = 0; k < nc; ++k) {
+      if (k == 0) sim.note_team(ParallelLoop::contact_law);
       const int c = ordered ? w.contact_order[k] : k;
       friction_[c] = update(w, w.contacts[c], dt, areas ? &w.contact_patches[c] : nullptr, plastic ? &plastic_[c] : nullptr,
                             &placed_[c]);

@@ -25,8 +25,9 @@ class Crushing final : public Stage {
       double vm = 0.0, strength = 0.0;
     };
     std::vector<Check> checks(n);
-#pragma omp parallel for schedule(dynamic, 32) if (n > 512)
+#pragma omp parallel for schedule(dynamic, 32) if (n > kParallelAboveBodies)
     for (int i = 0; i < n; ++i) {
+      if (i == 0) sim.note_team(ParallelLoop::crushing);
       const Body& b = w.bodies[i];
       if (!b.dynamic() || !w.materials[b.material].crushable) continue;
       const double r = b.shape->local.r_eq();

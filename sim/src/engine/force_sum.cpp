@@ -25,8 +25,9 @@ class ForceSum final : public Stage {
     const int n = static_cast<int>(w.bodies.size());
     const bool listed = static_cast<int>(w.contact_start.size()) == n + 1;
     const bool torques = w.contact_model.rolling != nullptr;  // contacts carry pure torques too
-#pragma omp parallel for schedule(static) if (n > 512)
+#pragma omp parallel for schedule(static) if (n > kParallelAboveBodies)
     for (int i = 0; i < n; ++i) {
+      if (i == 0) sim.note_team(ParallelLoop::force_sum);
       Body& b = w.bodies[i];
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       if (listed)

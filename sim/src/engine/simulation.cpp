@@ -1,3 +1,5 @@
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,6 +9,22 @@
 #include "ballast/sim/stages.h"
 
 namespace ballast::sim {
+
+const ParallelLoopInfo& parallel_loop_info(ParallelLoop loop) {
+  static const ParallelLoopInfo info[kParallelLoops] = {
+      {"contact law", "candidate contact pairs", kParallelAboveContacts},
+      {"sum forces", "bodies", kParallelAboveBodies},
+      {"integrate", "bodies", kParallelAboveBodies},
+      {"crushing", "bodies", kParallelAboveBodies}};
+  return info[static_cast<int>(loop)];
+}
+
+int ThreadUse::most() const { return *std::max_element(largest_team.begin(), largest_team.end()); }
+
+void Simulation::note_team(ParallelLoop loop) {
+  int& t = thread_use_.largest_team[static_cast<int>(loop)];
+  t = std::max(t, omp_get_num_threads());
+}
 
 Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(world)), settings_(settings) {
   if (!(settings_.damping >= 0.0 && settings_.damping < 1.0))
@@ -80,8 +98,8 @@ void Simulation::step() {
     // falling counts as available to the blow-up guard from their first step.
     update_energy();
   }
-  estimate_areas = world_.step % settings_.dt_check_every == 0 || check_next_;
-  check_next_ = false;
+  estimate_areas = world_.step % settings_.dt_check_every == 0 || world_.time_step_check_next;
+  world_.time_step_check_next = false;
   for (const auto& s : stages_)
     if (world_.step % s->every == 0) s->run(*this);
   world_.time_s += world_.dt_s;

@@ -44,8 +44,9 @@ class LeapFrog final : public Stage {
     check(sim);
     power_.assign(n, 0.0);
     driven_.assign(n, 0.0);
-#pragma omp parallel for schedule(static) if (n > 512)
+#pragma omp parallel for schedule(static) if (n > kParallelAboveBodies)
     for (int i = 0; i < n; ++i) {
+      if (i == 0) sim.note_team(ParallelLoop::integrate);
       Body& b = w.bodies[i];
       if (b.kind == BodyKind::fixed) continue;
       if (b.kind == BodyKind::driven) {

@@ -95,6 +95,7 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
     o.pod(w.time_s);
     o.pod(w.step);
     o.pod(w.dt_s);
+    o.pod<std::uint8_t>(w.time_step_check_next);
     o.pod(w.next_id);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
@@ -214,6 +215,7 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   w.time_s = in.pod<double>();
   w.step = in.pod<std::int64_t>();
   w.dt_s = in.pod<double>();
+  w.time_step_check_next = in.pod<std::uint8_t>() != 0;
   w.next_id = in.pod<std::int64_t>();
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,

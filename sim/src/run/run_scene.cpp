@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -109,7 +110,18 @@ nlohmann::json scene_summary(const Simulation& sim, const SceneRun& run, std::in
   s["time_s"] = w.time_s;
   s["wall_s"] = run.wall_s;
   s["steps_per_s"] = run.wall_s > 0 ? static_cast<double>(w.step - step0) / run.wall_s : 0.0;
-  s["threads"] = omp_get_max_threads();
+  // The threads the loops really ran with (a loop below its size threshold runs serially), not only
+  // the threads available.
+  const ThreadUse& use = sim.thread_use();
+  s["threads"] = std::max(1, use.most());
+  s["threads_available"] = omp_get_max_threads();
+  nlohmann::json loops;
+  for (int k = 0; k < kParallelLoops; ++k) {
+    const ParallelLoopInfo& info = parallel_loop_info(static_cast<ParallelLoop>(k));
+    loops[info.stage] = {
+        {"threads", use.largest_team[k]}, {"parallel_above", info.parallel_above}, {"counted", info.counted}};
+  }
+  s["parallel_loops"] = loops;
   s["real_contacts_final"] = sim.real_contacts();
   s["dt_s"] = {{"initial", dt0},
                {"final", w.dt_s},

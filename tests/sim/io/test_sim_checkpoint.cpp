@@ -1,13 +1,15 @@
 // Checkpoint and restart; the same pack read from Yade's text format and from the native format.
 #include <catch2/catch.hpp>
 #include <filesystem>
-#include <omp.h>
 
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/shape_set.h"
 #include "ballast/sim/checkpoint.h"
+#include "ballast/sim/crushing.h"
+#include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/sim_error.h"
 #include "sim_fixtures.h"
+#include "test_resources.h"
 
 using namespace ballast;
 using namespace ballast::sim;
@@ -22,23 +24,171 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
+// 80 rocks in a box (crowded_pack) pressed by a plate driven down at 3 m/s, crushing on with a weak
+// strength: from about step 400 rocks break under the plate, and the time-step checks after the
+// breaks (their fragments' contacts are stiffer) reduce the step.
+struct PressedPack {
+  World world;
+  int plate = -1;
+};
+
+PressedPack pressed_pack() {
+  PressedPack p;
+  p.world = crowded_pack(5, 4, 4, 0.009, 7);
+  World& w = p.world;
+  double top = -1.0;
+  for (std::size_t i = 0; i < w.bodies.size(); ++i)
+    if (w.bodies[i].dynamic()) top = std::max(top, w.placements[i].bounds.hi.z());
+  // 1 mm inside the side walls (crowded_pack: 8 mm beyond the outer centres), just touching the top.
+  const double hx = 0.5 * (4 * 0.009 + 0.016) - 0.001, hy = 0.5 * (3 * 0.009 + 0.016) - 0.001;
+  const ConvexPolyhedron plate =
+      ConvexPolyhedron::from_halfspaces(std::vector<Plane>{{Vec3::UnitX(), hx},
+                                                           {-Vec3::UnitX(), hx},
+                                                           {Vec3::UnitY(), hy},
+                                                           {-Vec3::UnitY(), hy},
+                                                           {Vec3::UnitZ(), top + 0.01},
+                                                           {-Vec3::UnitZ(), -(top - 0.0002)}});
+  p.plate = w.add(make_body(plate, 1, BodyKind::driven, 0.0));
+  w.bodies[p.plate].v = Vec3(0.0, 0.0, -3.0);
+  return p;
+}
+
+EngineSettings pressing() {
+  EngineSettings s;
+  s.damping = 0.7;
+  s.dt_s = 2.5e-5;
+  return s;
+}
+
+// The crushing stage keeps its break events outside the World: a restarted run makes its own.
+std::unique_ptr<Stage> weak_crushing(std::vector<BreakEvent>* events) {
+  MechanismSettings m;
+  m.set("f0_Pa_m", 5e3);  // a fifteenth of the seed's: the rocks break under the plate
+  return make_crushing(make_crush_settings(m), events);
+}
+
+std::vector<std::int64_t> break_record(const std::vector<BreakEvent>& events, std::int64_t after_step) {
+  std::vector<std::int64_t> r;
+  for (const BreakEvent& e : events)
+    if (e.step >= after_step) {
+      r.insert(r.end(), {e.step, e.parent});
+      r.insert(r.end(), e.fragments.begin(), e.fragments.end());
+    }
+  return r;
+}
+
+// Separation speed of a break's fragments: the sum over their pairs of d|x_i - x_j|/dt (m/s).
+double separation_speed(const World& w, const std::vector<std::int64_t>& fragments) {
+  std::vector<const Body*> f;
+  for (const Body& b : w.bodies)
+    if (std::find(fragments.begin(), fragments.end(), b.id) != fragments.end()) f.push_back(&b);
+  if (f.size() != fragments.size()) return NAN;
+  double speed = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (std::size_t j = i + 1; j < f.size(); ++j) {
+      const Vec3 d = f[i]->x - f[j]->x;
+      speed += d.dot(f[i]->v - f[j]->v) / d.norm();
+    }
+  return speed;
+}
+
+int real_contacts_of(const World& w, int body) {
+  int n = 0;
+  for (const Contact& c : w.contacts) n += c.real && (c.a == body || c.b == body);
+  return n;
+}
+
 }  // namespace
 
-TEST_CASE("restart from a checkpoint reproduces the uninterrupted run bit for bit", "[sim][checkpoint]") {
-  omp_set_num_threads(1);
-  const fs::path dir = temp_dir("restart");
-  Simulation whole(box_pack(), settling());
-  for (int k = 0; k < 700; ++k) {
+// Two checkpoints of the pressed pack. "At the first break": written the step a rock breaks, when
+// the engine has asked for a time-step check on the next step (the fragments' contacts are stiffer
+// than their parent's), a check that in the uninterrupted run reduces the step. "In flight": after the
+// step has adapted, a few steps after a break, its four fragments moving apart and the plate pressing.
+// (The pieces inherit their parent's overlaps with its neighbours, which first press them together;
+// they rebound and fly apart some twenty steps later.)
+// The crushing stage is the caller's: each restart inserts its own, with its own event list; the
+// plate is a body driven at constant velocity, so the World holds all of its state.
+TEST_CASE("restart with contacts, an adapted step, a moving plate and a break in flight continues bit for bit",
+          "[sim][checkpoint]") {
+  const fs::path dir = temp_dir("restart_pressed");
+  const std::string at_break = (dir / "at_break.bin").string(), in_flight = (dir / "in_flight.bin").string();
+  PressedPack pack = pressed_pack();
+  const int plate = pack.plate;
+  Simulation whole(std::move(pack.world), pressing());
+  std::vector<BreakEvent> events;
+  whole.insert_before("integrate", weak_crushing(&events));
+  const double dt0 = whole.world().dt_s;
+  const std::int64_t total = 650;
+  struct Written {
+    std::int64_t step = -1;
+    int real_contacts = 0, plate_contacts = 0;
+    double dt_s = 0.0, dt_next_s = 0.0;  // the step there, and after the step that follows
+    std::int64_t steps_since_break = 0;
+    std::vector<std::int64_t> fragments;  // of the latest break
+    double separation_m_s = 0.0;
+  } first_break, flight;
+  auto write = [&](Written& at, const std::string& path) {
+    const World& w = whole.world();
+    at.step = w.step;
+    at.real_contacts = whole.real_contacts();
+    at.plate_contacts = real_contacts_of(w, plate);
+    at.dt_s = w.dt_s;
+    at.fragments = events.back().fragments;
+    at.steps_since_break = w.step - (events.back().step + 1);
+    at.separation_m_s = separation_speed(w, at.fragments);
+    write_checkpoint(w, path);
+  };
+  while (whole.world().step < total) {
+    const std::size_t before = events.size();
     whole.step();
-    if (k == 349) write_checkpoint(whole.world(), (dir / "mid.bin").string());
+    const World& w = whole.world();
+    if (first_break.step < 0 && events.size() > before) write(first_break, at_break);
+    if (w.step == first_break.step + 1) first_break.dt_next_s = w.dt_s;
+    if (flight.step < 0 && first_break.step > 0 && w.dt_s < dt0) {
+      const std::int64_t since = w.step - (events.back().step + 1);
+      if (since >= 3 && since <= 50 && separation_speed(w, events.back().fragments) > 0.0) write(flight, in_flight);
+    }
   }
-  Simulation resumed(read_checkpoint((dir / "mid.bin").string()), settling());
-  REQUIRE(resumed.world().step == 350);
-  for (int k = 350; k < 700; ++k) resumed.step();
-  CHECK(state_of(resumed.world()) == state_of(whole.world()));
-  CHECK(resumed.world().energy.friction_J == whole.world().energy.friction_J);
-  CHECK(resumed.real_contacts() == whole.real_contacts());
-  omp_set_num_threads(omp_get_num_procs());
+  REQUIRE(first_break.step > 0);
+  REQUIRE(flight.step > 0);
+  bool reduced = false;
+  for (const auto& n : whole.notices()) reduced |= n.find("time step reduced") != std::string::npos;
+  CHECK(reduced);
+  // The check the first break asked for changed the step: a restart that skipped it would differ.
+  CHECK(first_break.dt_next_s < first_break.dt_s);
+
+  for (const Written* at : {&first_break, &flight}) {
+    const bool in_air = at == &flight;
+    INFO((in_air ? "in flight" : "at the first break") << ", step " << at->step);
+    World saved = read_checkpoint(in_air ? in_flight : at_break);
+    REQUIRE(saved.step == at->step);
+    // What the checkpoint holds: contacts with their state, the plate moving and pressing, the
+    // break's fragments; in flight also the reduced step and the fragments moving apart.
+    int carried = 0;
+    for (const Contact& c : saved.contacts) carried += c.state.normal.squaredNorm() > 0.0;
+    CHECK(carried == at->real_contacts);
+    CHECK(carried > 300);
+    CHECK(saved.bodies[plate].kind == BodyKind::driven);
+    CHECK(saved.bodies[plate].v.z() == -3.0);
+    CHECK(at->plate_contacts > 0);
+    CHECK(std::isfinite(at->separation_m_s));  // all four fragments are in the checkpoint
+    if (in_air) {
+      CHECK(saved.dt_s < dt0);
+      CHECK(at->steps_since_break >= 3);
+      CHECK(at->separation_m_s > 0.0);
+    } else {
+      CHECK(at->steps_since_break == 0);
+    }
+    Simulation resumed(std::move(saved), pressing());
+    std::vector<BreakEvent> resumed_events;
+    resumed.insert_before("integrate", weak_crushing(&resumed_events));
+    while (resumed.world().step < total) resumed.step();
+    CHECK(break_record(resumed_events, at->step) == break_record(events, at->step));
+    CHECK(resumed.world().dt_s == whole.world().dt_s);
+    CHECK(first_difference(state_of(resumed.world()), state_of(whole.world())) == -1);
+    CHECK(first_difference(contact_state_of(resumed.world()), contact_state_of(whole.world())) == -1);
+    CHECK(first_difference(ledger_of(resumed.world()), ledger_of(whole.world())) == -1);
+  }
   fs::remove_all(dir);
 }
 
@@ -70,11 +220,9 @@ TEST_CASE("a damaged checkpoint is refused with the reason", "[sim][checkpoint]"
 }
 
 TEST_CASE("the same pack from Yade's text format and the native format gives the same run", "[sim][yade]") {
-  const std::string pack = std::string(BALLAST_SHARED_DIR) + "/peers/pack_hummel_yade.txt";
-  if (!fs::exists(pack)) {
-    WARN("skipped: " << pack << " is absent");
-    return;
-  }
+  const auto pack_path = ballast::test::shared_path("peers/pack_hummel_yade.txt");
+  if (!pack_path) return;
+  const std::string pack = pack_path->string();
   const fs::path dir = temp_dir("yade");
   const std::string native = (dir / "pack.shapes.json").string();
   io::write_shape_set(io::read_shapes_any(pack), native);

@@ -36,11 +36,12 @@ int run(Args& args) {
     throw sim::RunError(std::string(e.what()) + " (state saved in " + out + "/checkpoint.bin)");
   }
   const nlohmann::json& summary = outputs.summary();
-  std::printf("%s: %lld particles, %lld steps in %.2f s (%.1f steps/s, %d threads), mean real contacts %.1f\n",
-              out.c_str(), static_cast<long long>(summary["particles"].get<long long>()),
-              static_cast<long long>(summary["steps"].get<long long>()), summary["wall_s"].get<double>(),
-              summary["steps_per_s"].get<double>(), summary["threads"].get<int>(),
-              summary["mean_real_contacts"].get<double>());
+  std::printf(
+      "%s: %lld particles, %lld steps in %.2f s (%.1f steps/s, %d of %d threads used), mean real contacts %.1f\n",
+      out.c_str(), static_cast<long long>(summary["particles"].get<long long>()),
+      static_cast<long long>(summary["steps"].get<long long>()), summary["wall_s"].get<double>(),
+      summary["steps_per_s"].get<double>(), summary["threads"].get<int>(), summary["threads_available"].get<int>(),
+      summary["mean_real_contacts"].get<double>());
   std::printf("energy balance residual %.2e of the largest term; dt %.3g s (a-priori critical %.3g s)\n",
               summary["energy_J"]["balance_residual_relative"].get<double>(), summary["dt_s"]["final"].get<double>(),
               summary["dt_s"]["a_priori_critical"].get<double>());
@@ -57,7 +58,9 @@ const Command kSimulate{
     "Runs the scene (materials, walls, bodies or pack files, engine settings, end condition, outputs;\n"
     "see docs/scene.md) with Elias' volumetric contact law and writes to DIR:\n"
     "  summary.json    every setting used (defaults included), particles, steps, wall_s, steps_per_s,\n"
-    "                  mean real contacts, energy ledger and balance, time-step notices\n"
+    "                  mean real contacts, energy ledger and balance, time-step notices; threads: the\n"
+    "                  most any parallel loop ran with (parallel_loops: per loop, and the size above\n"
+    "                  which it runs in parallel; smaller runs are serial)\n"
     "  probes.csv      every output.probe_every steps: kinetic energy, real contacts, force on the walls\n"
     "                  and on each driven body (N, exerted by the rocks), driven body height\n"
     "  vtk/            bodies.pvd and contacts.pvd series (.vtp frames) and walls.vtp for ParaView\n"

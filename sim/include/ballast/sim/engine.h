@@ -10,6 +10,7 @@
 // in a fixed order (by partner index), so the floating-point summation order is the same for any
 // thread count.
 #pragma once
+#include <array>
 #include <limits>
 #include <memory>
 #include <string>
@@ -35,6 +36,28 @@ struct EngineSettings {
   double verlet_margin_rel = 0.1;  // Verlet margin as a fraction of the smallest dynamic r_eq
   double blowup_factor = 100.0;    // stop when kinetic energy exceeds this x (initial energy + work in + 1 J·scale)
   int threads = 0;                 // 0: OpenMP default
+};
+
+// The step's OpenMP loops. Each runs in parallel only above a size: below it, starting a team costs
+// more than the loop takes. A Simulation records the largest team each loop ran with, so that a run
+// (and a test of thread independence) can tell whether anything ran in parallel at all.
+enum class ParallelLoop { contact_law, force_sum, integrate, crushing };
+inline constexpr int kParallelLoops = 4;
+inline constexpr int kParallelAboveBodies = 512;    // "sum forces", "integrate", "crushing": bodies
+inline constexpr int kParallelAboveContacts = 256;  // "contact law": candidate contact pairs
+
+struct ParallelLoopInfo {
+  const char* stage;    // the stage whose loop it is
+  const char* counted;  // what the threshold counts
+  int parallel_above;   // the loop runs in parallel when the count exceeds this
+};
+const ParallelLoopInfo& parallel_loop_info(ParallelLoop loop);
+
+// Per loop, the largest team it ran with: 0 it never ran, 1 it only ran serially.
+struct ThreadUse {
+  std::array<int, kParallelLoops> largest_team{};
+  int operator[](ParallelLoop loop) const { return largest_team[static_cast<int>(loop)]; }
+  int most() const;  // over all loops
 };
 
 class Simulation;
@@ -85,8 +108,13 @@ class Simulation {
   void request_contact_rebuild() { ++world_.topology_version; }
   // The next step estimates contact areas and checks the critical time step (e.g. after a break:
   // small fragments in deep contacts are much stiffer for their mass than their parent).
-  void request_time_step_check() { check_next_ = true; }
+  void request_time_step_check() { world_.time_step_check_next = true; }
   void update_energy();  // recomputes the stored energies of the ledger from the current state
+  // The largest team each parallel loop ran with since this Simulation was made.
+  const ThreadUse& thread_use() const { return thread_use_; }
+  // Called from inside a parallel loop by the thread that runs its first iteration (serial runs too):
+  // records the size of the team running it.
+  void note_team(ParallelLoop loop);
 
   // Shared between the stages of a step:
   double contact_dt_s = std::numeric_limits<double>::infinity();  // last critical-step estimate
@@ -97,7 +125,7 @@ class Simulation {
 
  private:
   std::vector<std::string> notices_;
-  bool check_next_ = false;
+  ThreadUse thread_use_;
   std::uint64_t dt_checked_version_ = ~0ull;
   World world_;
   EngineSettings settings_;

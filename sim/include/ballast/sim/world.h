@@ -60,6 +60,10 @@ class World {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  // A stage asked for a time-step check on the next step (Simulation::request_time_step_check, e.g.
+  // the crushing stage after a break). State of the run: a checkpoint written between the request and
+  // the check must carry it, or the restart skips a check the uninterrupted run makes.
+  bool time_step_check_next = false;
   EnergyLedger energy;
   // Bumped whenever bodies are added, removed or replaced: the broad phase rebuilds, and every
   // contact keyed on a body that no longer exists is dropped.

@@ -108,7 +108,7 @@ class Simulation {
   void request_contact_rebuild() { ++world_.topology_version; }
   // The next step estimates contact areas and checks the critical time step (e.g. after a break:
   // small fragments in deep contacts are much stiffer for their mass than their parent).
-  void request_time_step_check() { world_.time_step_check_next = true; }
+  void request_time_step_check() { world_.time_step_check_pending = true; }
   void update_energy();  // recomputes the stored energies of the ledger from the current state
   // The largest team each parallel loop ran with since this Simulation was made.
   const ThreadUse& thread_use() const { return thread_use_; }

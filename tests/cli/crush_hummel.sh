@@ -10,8 +10,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$ballast" crush-test --help | grep -q 'usage: ballast crush-test' || fail "crush-test --help"
 "$ballast" hummel --help | grep -q 'usage: ballast hummel' || fail "hummel --help"
 
+source "$(dirname "$0")/lib/resources.sh"
+# The plots and the Hummel report need gnuplot: without it the crush test runs with --no-plot and the
+# Hummel run is skipped (a failure under CI=true).
 plot=""
-command -v gnuplot >/dev/null || plot="--no-plot"
+need_program gnuplot gnuplot-nox gnuplot || plot="--no-plot"
 "$ballast" crush-test --seed 4 --out "$tmp/crush" $plot >/dev/null
 for f in force_displacement.csv events.csv summary.json vtk/bodies.pvd; do [ -s "$tmp/crush/$f" ] || fail "crush-test: missing $f"; done
 [ -n "$plot" ] || [ -s "$tmp/crush/force_displacement.svg" ] || fail "crush-test: no plot"
@@ -26,13 +29,14 @@ assert len(ev) == s["breaks"] and all(len(e["fragments"].split()) == 4 for e in 
 assert all(float(e["von_mises_Pa"]) > float(e["strength_Pa"]) for e in ev)
 EOT
 
-# The default Hummel test (generated 22/32 mm rocks, 30 kN peak).
-"$ballast" hummel --out "$tmp/h" --no-vtk > "$tmp/h.log"
-grep -q 'peak 30.0 kN: reached' "$tmp/h.log" || fail "hummel summary line: $(cat "$tmp/h.log")"
-for f in pack.shapes.json pack.txt report.html summary.json peak_30kN/force_displacement.csv peak_30kN/psd.csv peak_30kN/events.csv peak_30kN/summary.json; do
-  [ -s "$tmp/h/$f" ] || fail "hummel: missing $f"
-done
-python3 - "$tmp/h" <<'EOT' || fail "hummel curve character"
+if [ -z "$plot" ]; then
+  # The default Hummel test (generated 22/32 mm rocks, 30 kN peak).
+  "$ballast" hummel --out "$tmp/h" --no-vtk > "$tmp/h.log"
+  grep -q 'peak 30.0 kN: reached' "$tmp/h.log" || fail "hummel summary line: $(cat "$tmp/h.log")"
+  for f in pack.shapes.json pack.txt report.html summary.json peak_30kN/force_displacement.csv peak_30kN/psd.csv peak_30kN/events.csv peak_30kN/summary.json; do
+    [ -s "$tmp/h/$f" ] || fail "hummel: missing $f"
+  done
+  python3 - "$tmp/h" <<'EOT' || fail "hummel curve character"
 import json, sys, csv
 d = sys.argv[1]
 s = json.load(open(d + "/peak_30kN/summary.json"))
@@ -55,7 +59,33 @@ assert float(psd[-1]["passing_before_percent"]) == 100.0 and float(psd[-1]["pass
 # Crushing makes fines: after loading at least as much passes every sieve as before.
 assert all(float(p["passing_after_percent"]) >= float(p["passing_before_percent"]) - 1e-9 for p in psd)
 EOT
-grep -q '<svg' "$tmp/h/report.html" || fail "report has no plots"
+  # The report: both plots (their titles, axis labels and legends) and the table of the run's
+  # figures, the same as summary.json's.
+  python3 - "$tmp/h" <<'EOT' || fail "hummel report"
+import json, sys, re, html
+d = sys.argv[1]
+page = open(d + "/report.html").read()
+r = json.load(open(d + "/summary.json"))["series"][0]
+texts = set(html.unescape(t).strip() for t in re.findall(r"<text[^>]*>([^<]*)</text>", page))
+for t in ("Hummel test: force on the plate", "plate displacement (mm)", "force (kN)", "peak 30 kN", "breaks (30 kN)",
+          "Particle size distribution", "sieve aperture (mm)", "mass passing (%)", "before loading", "after 30 kN"):
+    assert t in texts, "plot text missing: " + t
+assert page.count("<svg") >= 2
+table = re.search(r"<table>.*?</table>", page, re.S).group(0)
+head = [html.unescape(h) for h in re.findall(r"<th(?:\s[^>]*)?>(.*?)</th>", table)]
+cells = [re.sub(r"<[^>]+>", "", c) for c in re.findall(r"<td[^>]*>(.*?)</td>", table)]
+row = dict(zip(head, cells))
+def near(cell, value):  # the table prints 4 significant digits
+    return abs(float(cell) - value) <= 5e-4 * abs(value)
+assert near(row["peak target (kN)"], 1e-3 * r["peak_force_target_N"]), row
+assert near(row["peak reached (kN)"], 1e-3 * r["peak_force_N"]), (row, r["peak_force_N"])
+assert near(row["max displacement (mm)"], 1e3 * r["max_displacement_m"]), row
+assert near(row["permanent (mm)"], 1e3 * r["permanent_displacement_m"]), row
+assert int(row["breaks"]) == r["breaks"], (row, r["breaks"])
+assert near(row["loading work (J)"], r["loading_work_J"]), row
+assert row["outputs"] == "peak_30kN"
+EOT
+fi
 
 # Bad input: one line, exit 2.
 source "$(dirname "$0")/lib/expect_bad.sh"
@@ -72,3 +102,4 @@ expect_bad "cannot be reached before the plate meets the base" hummel --config "
 [ ! -e "$tmp/b5/summary.json" ] && [ ! -e "$tmp/b5/report.html" ] || fail "a summary was written for an unreachable peak"
 expect_bad "--criterion" crush-test --criterion nope --out "$tmp/b4"
 echo "crush_hummel: all checks passed"
+test_done

@@ -8,16 +8,19 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-printf '[hummel]\nsample_height_m = 0.06\ntube_height_m = 0.4\nfill_height_m = 0.15\n' > "$tmp/small.toml"
-"$ballast" hummel --config "$tmp/small.toml" --count 60 --peak-force 10kN --seeds 1,2 --speed-check --no-vtk \
-  --out "$tmp/s" > "$tmp/s.log"
-grep -q 'peak 10.0 kN over 2 seeds' "$tmp/s.log" || fail "series line: $(cat "$tmp/s.log")"
-for f in report.html summary.json seed_1/pack.shapes.json seed_2/pack.shapes.json seed_1/report.html \
-         seed_1/peak_10kN/force_displacement.csv seed_2/peak_10kN/force_displacement.csv \
-         seed_1_half_speed/peak_10kN/force_displacement.csv; do
-  [ -s "$tmp/s/$f" ] || fail "series: missing $f"
-done
-python3 - "$tmp/s" <<'EOT' || fail "series figures"
+source "$(dirname "$0")/lib/resources.sh"
+# The runs write their reports with gnuplot: without it they are skipped (a failure under CI=true).
+if need_program gnuplot gnuplot-nox gnuplot; then
+  printf '[hummel]\nsample_height_m = 0.06\ntube_height_m = 0.4\nfill_height_m = 0.15\n' > "$tmp/small.toml"
+  "$ballast" hummel --config "$tmp/small.toml" --count 60 --peak-force 10kN --seeds 1,2 --speed-check --no-vtk \
+    --out "$tmp/s" > "$tmp/s.log"
+  grep -q 'peak 10.0 kN over 2 seeds' "$tmp/s.log" || fail "series line: $(cat "$tmp/s.log")"
+  for f in report.html summary.json seed_1/pack.shapes.json seed_2/pack.shapes.json seed_1/report.html \
+           seed_1/peak_10kN/force_displacement.csv seed_2/peak_10kN/force_displacement.csv \
+           seed_1_half_speed/peak_10kN/force_displacement.csv; do
+    [ -s "$tmp/s/$f" ] || fail "series: missing $f"
+  done
+  python3 - "$tmp/s" <<'EOT' || fail "series figures"
 import json, sys, csv, math, bisect
 d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
@@ -58,13 +61,16 @@ for sub in ("seed_1", "seed_2"):
 m = sum(dm) / 2
 assert abs(p["breaks"]["mean"] - m) < 1e-12 and abs(p["breaks"]["sd"] - abs(dm[0] - dm[1]) / math.sqrt(2)) < 1e-12
 EOT
-# The saved pack repeats its run bit for bit when loaded again.
-"$ballast" hummel --config "$tmp/small.toml" --pack "$tmp/s/seed_2/pack.shapes.json" --peak-force 10kN --no-vtk \
-  --out "$tmp/again" > /dev/null
-cmp -s "$tmp/again/peak_10kN/force_displacement.csv" "$tmp/s/seed_2/peak_10kN/force_displacement.csv" ||
-  fail "loading the saved pack again gives another curve"
-grep -q '<svg' "$tmp/s/report.html" || fail "series report has no plot"
-grep -q 'seed_2/report.html' "$tmp/s/report.html" || fail "series report does not link the runs"
+  # The saved pack repeats its run bit for bit when loaded again.
+  "$ballast" hummel --config "$tmp/small.toml" --pack "$tmp/s/seed_2/pack.shapes.json" --peak-force 10kN --no-vtk \
+    --out "$tmp/again" > /dev/null
+  cmp -s "$tmp/again/peak_10kN/force_displacement.csv" "$tmp/s/seed_2/peak_10kN/force_displacement.csv" ||
+    fail "loading the saved pack again gives another curve"
+  for t in 'Force on the plate, peak 10 kN' 'plate displacement from the seating load (mm)' '>seed 1 at half speed<'; do
+    grep -q "$t" "$tmp/s/report.html" || fail "series report: its plot lacks '$t'"
+  done
+  grep -q 'seed_2/report.html' "$tmp/s/report.html" || fail "series report does not link the runs"
+fi
 
 source "$(dirname "$0")/lib/expect_bad.sh"
 expect_bad "--speed-check compares with the scatter" hummel --speed-check --out "$tmp/b1"
@@ -74,3 +80,4 @@ expect_bad "cannot be used with --pack" hummel --seeds 1,2 --pack "$tmp/s/seed_1
 expect_bad "not both" hummel --seed 1 --seeds 1,2 --out "$tmp/b5"
 for b in b1 b2 b3 b4 b5; do [ ! -e "$tmp/$b" ] || fail "output left by a refused command ($b)"; done
 echo "hummel_series: all checks passed"
+test_done

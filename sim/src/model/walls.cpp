@@ -25,30 +25,64 @@ std::vector<ConvexPolyhedron> facet_solids(const std::vector<Facet>& facets, dou
   }
   const double tol = 1e-9 * scale;
   auto same = [&](const Vec3& p, const Vec3& q) { return (p - q).norm() <= tol; };
+  auto coplanar = [&](const Facet& f, const Facet& g) {
+    return (f.normal() - g.normal()).norm() <= 1e-9 && std::abs(f.normal().dot(g.v[0] - f.v[0])) <= tol;
+  };
+  // Is the edge p -> q of a facet shared with another facet (traversed the other way there)? Returns
+  // that facet's index or -1.
+  auto partner = [&](size_t i, const Vec3& p, const Vec3& q) {
+    for (size_t j = 0; j < facets.size(); ++j)
+      for (int k = 0; j != i && k < 3; ++k)
+        if (same(facets[j].v[k], q) && same(facets[j].v[(k + 1) % 3], p)) return static_cast<int>(j);
+    return -1;
+  };
 
+  // Each solid is the set of points behind its facet that belong to it in one partition of the whole
+  // wall: between facets in different planes, the plane of equal depth behind both (for two facets
+  // sharing an edge, the plane bisecting them along it); within one plane, the triangles extruded
+  // perpendicular to it. The equal-depth planes are those of every facet sharing a vertex, not only
+  // an edge: where three planes meet (the tube's bottom corners), edge bisectors alone leave a solid
+  // reaching into its neighbours' space behind the corner. Likewise a facet is bounded by the open
+  // edges of its coplanar neighbours at its vertices (the tube's top edge bounds both triangles of a
+  // side, not only the one it belongs to).
   std::vector<ConvexPolyhedron> solids;
   solids.reserve(facets.size());
   for (size_t i = 0; i < facets.size(); ++i) {
     const Facet& f = facets[i];
-    const Vec3 n = f.normal();
+    const Vec3 n = f.normal(), centre = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
     std::vector<Plane> planes;
     planes.push_back({n, n.dot(f.v[0])});
     planes.push_back({-n, -(n.dot(f.v[0]) - thickness_m)});
+    // Bounds a plane through `p` with normal direction `m` on the side of the facet's centre.
+    auto bound = [&](Vec3 m, const Vec3& p) {
+      if (!(m.norm() > 1e-9)) return;
+      m.normalize();
+      if (m.dot(centre - p) > 0.0) m = -m;
+      if (m.dot(p - centre) > tol) planes.push_back({m, m.dot(p)});
+    };
     for (int e = 0; e < 3; ++e) {
       const Vec3 &p = f.v[e], &q = f.v[(e + 1) % 3];
-      Vec3 side = (q - p).cross(n).normalized();
-      // An edge shared with another facet (traversed the other way there) is bisected.
-      for (size_t j = 0; j < facets.size(); ++j) {
-        if (j == i) continue;
-        const Facet& g = facets[j];
-        for (int k = 0; k < 3; ++k)
-          if (same(g.v[k], q) && same(g.v[(k + 1) % 3], p)) {
-            const Vec3 other = (p - q).cross(g.normal()).normalized();
-            const Vec3 bis = side - other;
-            if (bis.norm() > 1e-6) side = bis.normalized();
+      const int j = partner(i, p, q);
+      if (j < 0 || coplanar(f, facets[j])) bound((q - p).cross(n), p);
+    }
+    for (size_t j = 0; j < facets.size(); ++j) {
+      if (j == i) continue;
+      const Facet& g = facets[j];
+      const bool flat = coplanar(f, g);
+      for (const Vec3& v : f.v)
+        for (int k = 0; k < 3; ++k) {
+          if (!same(g.v[k], v)) continue;
+          if (!flat) {
+            // Equal depth behind both planes (two opposite facets, a sheet, have none).
+            if ((n + g.normal()).norm() > 1e-9) bound(n - g.normal(), v);
+            continue;
           }
-      }
-      planes.push_back({side, side.dot(p)});
+          // g's open edges at v, the one ending there and the one starting there.
+          for (int e : {(k + 2) % 3, k}) {
+            const Vec3 &p = g.v[e], &q = g.v[(e + 1) % 3];
+            if (partner(j, p, q) < 0) bound((q - p).cross(n), p);
+          }
+        }
     }
     solids.push_back(ConvexPolyhedron::from_halfspaces(planes));
   }

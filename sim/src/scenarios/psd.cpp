@@ -24,7 +24,9 @@ Psd sieve_analysis(const World& w, const std::vector<double>& sieves_mm) {
     double m = 0.0;
     for (std::size_t i = 0; i < size_m.size(); ++i)
       if (size_m[i] < 1e-3 * ap) m += mass_kg[i];
-    p.passing_percent.push_back(p.mass_kg > 0 ? 100.0 * m / p.mass_kg : 0.0);
+    // The fraction first: where every rock passes, m is the total summed in the same order, so the
+    // figure is 100 exactly ((100 m) / M may round to 100 + 1 ulp).
+    p.passing_percent.push_back(p.mass_kg > 0 ? 100.0 * (m / p.mass_kg) : 0.0);
   }
   return p;
 }

@@ -2,9 +2,10 @@
 //
 // A triangular facet (vertices counter-clockwise seen from the side the rocks are on) becomes the
 // solid behind it: the triangle extruded against its normal by `thickness_m`, its side faces
-// perpendicular to the facet, or — where an edge is shared with another facet of the same wall set —
-// on the plane that bisects the two facets, so that neighbouring facets' solids meet without gap or
-// overlap. A rock pressing into a facet therefore sees exactly the steel behind that facet; the
+// perpendicular to the facet, or — towards every facet of the same wall set in another plane that
+// shares a vertex with it — on the plane of equal depth behind both (for an edge shared by two
+// facets, the plane bisecting them along it), so that neighbouring facets' solids meet without gap or
+// overlap, also behind corners where three planes meet. A rock pressing into a facet therefore sees exactly the steel behind that facet; the
 // contact normal is the facet's plane normal (the least-squares plane through the surface crossing
 // of a flat face is that face's plane). No facet "thickness" enters the force: only the overlap
 // volume does, and the thickness only bounds how deep a rock may go before it would pass through.

@@ -8,7 +8,9 @@
 
 #include "ballast/shape/generate/generator.h"
 #include "ballast/shape/io/shape_set.h"
+#include "ballast/shape/report/plot.h"
 #include "ballast/sim/scenarios/hummel.h"
+#include "test_resources.h"
 
 using namespace ballast;
 using namespace ballast::sim;
@@ -77,7 +79,11 @@ TEST_CASE("Hummel: a pack filled in memory, loaded to its peak and back, reprodu
   // A rigid frame: the crosshead travels with the plate.
   for (const CurveSample& c : p.test.curve) CHECK(c.crosshead_m == c.plate_m);
 
-  // The command line, on the same pack, writes the same numbers (to the 10 digits it prints).
+  // The command line, on the same pack, writes the same numbers (to the 10 digits it prints). Its
+  // report needs gnuplot: without it the command fails, so the comparison is skipped (failed under CI).
+  if (!test::installed(!report::find_gnuplot().empty(),
+                       "gnuplot (Debian package gnuplot-nox), for ballast hummel's report"))
+    return;
   const fs::path dir = fs::temp_directory_path() / ("ballast_hummel_cli_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   io::write_shape_set(a.pack, (dir / "pack.shapes.json").string());

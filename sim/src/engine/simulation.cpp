@@ -1,3 +1,5 @@
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,6 +9,22 @@
 #include "ballast/sim/stages.h"
 
 namespace ballast::sim {
+
+const ParallelLoopInfo& parallel_loop_info(ParallelLoop loop) {
+  static const ParallelLoopInfo info[kParallelLoops] = {
+      {"contact law", "candidate contact pairs", kParallelAboveContacts},
+      {"sum forces", "bodies", kParallelAboveBodies},
+      {"integrate", "bodies", kParallelAboveBodies},
+      {"crushing", "bodies", kParallelAboveBodies}};
+  return info[static_cast<int>(loop)];
+}
+
+int ThreadUse::most() const { return *std::max_element(largest_team.begin(), largest_team.end()); }
+
+void Simulation::note_team(ParallelLoop loop) {
+  int& t = thread_use_.largest_team[static_cast<int>(loop)];
+  t = std::max(t, omp_get_num_threads());
+}
 
 Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(world)), settings_(settings) {
   if (!(settings_.damping >= 0.0 && settings_.damping < 1.0))

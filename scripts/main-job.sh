@@ -6,11 +6,14 @@
 #   generate  a set of 200 rocks (22/32 mm, equant) whose generator settings are matched to them
 #   compare   the generated set with the converted scans, statistic by statistic (report.html)
 #   hummel    a Hummel test filled with the generated rocks (when this build has `ballast hummel`)
+#   calibrate k_v and the rock friction fitted to the bundled demonstration recordings (recordings/,
+#             made by `ballast make-recording` with a hidden answer key: a demonstration, not a proof)
 #   index     one page, out/index.html, linking every stage's report with its key figures
 # Results go to out/ in the repository's top folder (override with BALLAST_OUT). Each stage prints one
 # line; its whole console output is in out/logs/<stage>.log. The first failure stops the job with a
 # message naming the stage and its log. Knobs: BALLAST_MATCH_EVALUATIONS (the match search's budget,
-# default 120: about 20 s on one core), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`).
+# default 120: about 20 s on one core), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`),
+# BALLAST_CALIBRATE=0 (skip the calibration stage).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -31,7 +34,7 @@ ballast="$root/build/bin/ballast"
 
 # This job's own outputs only: stale results of an earlier run must not reach the index.
 mkdir -p "$out"
-rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/logs" \
+rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/calibrate" "$out/logs" \
        "$out/index.html" "$out/times.txt"
 mkdir -p "$out/logs"
 
@@ -68,6 +71,9 @@ if "$ballast" hummel --help >/dev/null 2>&1; then
   stage hummel 'peak|break' "$ballast" hummel --shapes "$out/generated/rocks.shapes.json" --out "$out/hummel" ${BALLAST_HUMMEL_ARGS:-}
 else
   printf '%-9s %6s    %s\n' hummel - "ballast hummel is not available in this build yet: stage skipped (the index shows it as not run)"
+fi
+if [ "${BALLAST_CALIBRATE:-1}" != 0 ]; then
+  stage calibrate '^misfit at the best fit' "$ballast" calibrate --config "$root/recordings/calib.toml" --out "$out/calibrate" --quiet
 fi
 printf '%s\n' "${times[@]}" >"$out/times.txt"
 stage index '^wrote ' "$ballast" report-index "$out" --times "$out/times.txt"

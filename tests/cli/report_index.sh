@@ -18,7 +18,10 @@ need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # the pipeline's `bal
 
 out=$tmp/out
 mkdir -p "$out/logs"
-"$ballast" convert "$src/scans/synth_000_equant_f21.stl" "$src/scans/synth_001_flat_f28.ply" --html \
+# The first two bundled scans, whatever their names (scripts/make-bundled-scans.sh names them).
+two_scans=()
+for i in 000 001; do two_scans+=("$(ls "$src"/scans/synth_${i}_* | grep -v '\.truth\.json$')"); done
+"$ballast" convert "${two_scans[@]}" --html \
   --out "$out/convert" >"$out/logs/convert.log" 2>&1 || fail "convert: $(tail -1 "$out/logs/convert.log")"
 "$ballast" stats "$out/convert/shapes.shapes.json" --out "$out/stats" >/dev/null 2>&1 || fail "stats"
 "$ballast" generate --count 30 --grading 22/32 --form equant --seed 1 --match "$out/convert/shapes.shapes.json" \

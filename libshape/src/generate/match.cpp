@@ -73,20 +73,6 @@ double& coord(MatchParameters& p, int k) {
 
 }  // namespace
 
-ConvexPolyhedron regularised(const ConvexPolyhedron& rock, const SmallFaceFilter& filter) {
-  const double min_area = filter.min_face_area_fraction * rock.surface_area();
-  std::vector<Plane> kept;
-  kept.reserve(rock.planes().size());
-  for (int f = 0; f < rock.num_faces(); ++f)
-    if (rock.face_area(f) >= min_area) kept.push_back(rock.planes()[f]);
-  if (kept.size() == rock.planes().size() || kept.size() < 4) return rock;
-  try {
-    return ConvexPolyhedron::from_halfspaces(kept);
-  } catch (const GeometryError&) {
-    return rock;  // unbounded without the small faces (rare): the rock as it is
-  }
-}
-
 void add_filtered(ShapeStatistics& s, const ConvexPolyhedron& rock, const SmallFaceFilter& filter) {
   const RockDescriptors d = describe_rock(rock, filter);
   s.add(regularised(rock, filter));
@@ -130,6 +116,15 @@ nlohmann::json MatchResult::to_json() const {
             {"applies_to",
              "both sets: face and vertex counts, face-area fractions, face and dihedral angles (not elongation, "
              "flatness)"}}},
+          // The statistics of `ballast compare` (descriptors.h) that are these distances' very values.
+          {"targets_in_compare",
+           {{"faces", "faces_filtered"},
+            {"vertices", "vertices_filtered"},
+            {"face_area_fraction", "face_area_fraction_filtered"},
+            {"face_angle", "face_angle_filtered_deg"},
+            {"dihedral_angle", "dihedral_angle_filtered_deg"},
+            {"elongation", "elongation"},
+            {"flatness", "flatness"}}},
           {"global_samples", options.global_samples},
           {"starts", options.starts},
           {"max_evaluations", options.max_evaluations},

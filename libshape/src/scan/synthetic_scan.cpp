@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/shape_stats/sieve_size.h"
 
 namespace ballast::scan {
 
@@ -84,28 +85,55 @@ void put(std::ostream& out, T value) {
   out.write(bytes, sizeof(T));
 }
 
+// The scan of `local` (any size; the drawing frame or the principal frame, its long axes stretched by
+// `semi`): a uniform random rotation and an offset of a few r_eq, the projected geodesic sphere,
+// snapping, holes, noise.
+SyntheticScan scan_local(Rng& rng, const ConvexPolyhedron& local, const Vec3& semi, const SyntheticScanSpec& spec);
+
 }  // namespace
+
+double smallest_crease_deg(const ConvexPolyhedron& p) {
+  double max_cos = -1;
+  for (int f = 0; f < p.num_faces(); ++f)
+    for (int k = p.face_start()[f]; k < p.face_start()[f + 1]; ++k)
+      max_cos = std::max(max_cos, p.planes()[f].n.dot(p.planes()[p.face_neighbours()[k]].n));
+  return std::acos(std::clamp(max_cos, -1.0, 1.0)) * 180.0 / M_PI;
+}
 
 SyntheticScan make_synthetic_scan(Rng& rng, const SyntheticScanSpec& spec) {
   if (spec.faces < 4) throw GeometryError("synthetic scan: at least 4 faces, asked for " + std::to_string(spec.faces));
   if (spec.triangles < 80) throw GeometryError("synthetic scan: at least 80 triangles, asked for " + std::to_string(spec.triangles));
   if (!(spec.r_eq_m > 0) || !(spec.noise_rel >= 0)) throw GeometryError("synthetic scan: r_eq must be > 0 and noise >= 0");
-  SyntheticScan out;
-  out.spec = spec;
   const Vec3 semi = semi_axes_for(rng, spec.form);
   ConvexPolyhedron local;
-  const double cos_crease = std::cos(spec.min_crease_deg * M_PI / 180.0);
   for (int attempt = 0;; ++attempt) {
     local = random_tangent_polyhedron(rng, spec.faces, semi);
-    bool sharp_enough = true;
-    for (int f = 0; f < local.num_faces() && sharp_enough; ++f)
-      for (int k = local.face_start()[f]; k < local.face_start()[f + 1]; ++k)
-        if (local.planes()[f].n.dot(local.planes()[local.face_neighbours()[k]].n) > cos_crease) sharp_enough = false;
-    if (sharp_enough) break;
+    if (smallest_crease_deg(local) >= spec.min_crease_deg) break;
     if (attempt > 5000) throw GeometryError("synthetic scan: no polyhedron with " + std::to_string(spec.faces) + " faces and creases >= " + std::to_string(spec.min_crease_deg) + " degrees");
   }
   const double scale = spec.r_eq_m / local.r_eq();
-  local = local.scaled(Vec3::Constant(scale));
+  return scan_local(rng, local.scaled(Vec3::Constant(scale)), semi, spec);
+}
+
+SyntheticScan make_synthetic_scan_of(Rng& rng, const ConvexPolyhedron& rock, const SyntheticScanSpec& spec_in) {
+  if (spec_in.triangles < 80)
+    throw GeometryError("synthetic scan: at least 80 triangles, asked for " + std::to_string(spec_in.triangles));
+  if (!(spec_in.noise_rel >= 0)) throw GeometryError("synthetic scan: noise must be >= 0");
+  SyntheticScanSpec spec = spec_in;
+  spec.faces = rock.num_faces();
+  spec.r_eq_m = rock.r_eq();
+  // The principal frame gives the semi-axes that spread the mesh's triangles evenly over long rocks.
+  const ConvexPolyhedron local = rock.in_principal_frame();
+  const Aabb& b = local.bounds();
+  const Vec3 semi = 0.5 * (b.hi - b.lo) / (0.5 * (b.hi - b.lo)).maxCoeff();
+  return scan_local(rng, local, semi, spec);
+}
+
+namespace {
+
+SyntheticScan scan_local(Rng& rng, const ConvexPolyhedron& local, const Vec3& semi, const SyntheticScanSpec& spec) {
+  SyntheticScan out;
+  out.spec = spec;
   const Mat3 rotation = random_rotation(rng).toRotationMatrix();
   const Vec3 offset(spec.r_eq_m * (4 * uniform01(rng) - 2), spec.r_eq_m * (4 * uniform01(rng) - 2),
                     spec.r_eq_m * (4 * uniform01(rng) - 2));
@@ -210,6 +238,8 @@ SyntheticScan make_synthetic_scan(Rng& rng, const SyntheticScanSpec& spec) {
   return out;
 }
 
+}  // namespace
+
 nlohmann::json truth_json(const SyntheticScan& scan, const std::string& units, double seed_note) {
   const double k = units == "mm" ? 1000.0 : 1.0;
   const ConvexPolyhedron& p = scan.truth;
@@ -230,6 +260,8 @@ nlohmann::json truth_json(const SyntheticScan& scan, const std::string& units, d
                       {"surface_m2", p.surface_area()},
                       {"r_eq_m", p.r_eq()},
                       {"min_face_fraction", scan.min_face_fraction},
+                      {"sieve_size_m", minimal_width_box(p).intermediate_m},
+                      {"smallest_crease_deg", smallest_crease_deg(p)},
                       {"planes", planes},
                       {"face_area_fractions", fractions},
                       {"polyhedron_vertices", vertices},

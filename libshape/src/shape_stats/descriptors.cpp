@@ -27,6 +27,23 @@ void PooledValues::clear() {
   face_area_fraction.clear();
   face_angle_rad.clear();
   dihedral_angle_rad.clear();
+  face_area_fraction_filtered.clear();
+  face_angle_filtered_rad.clear();
+  dihedral_angle_filtered_rad.clear();
+}
+
+ConvexPolyhedron regularised(const ConvexPolyhedron& rock, const SmallFaceFilter& filter) {
+  const double min_area = filter.min_face_area_fraction * rock.surface_area();
+  std::vector<Plane> kept;
+  kept.reserve(rock.planes().size());
+  for (int f = 0; f < rock.num_faces(); ++f)
+    if (rock.face_area(f) >= min_area) kept.push_back(rock.planes()[f]);
+  if (kept.size() == rock.planes().size() || kept.size() < 4) return rock;
+  try {
+    return ConvexPolyhedron::from_halfspaces(kept);
+  } catch (const GeometryError&) {
+    return rock;  // unbounded without the small faces (rare): the rock as it is
+  }
 }
 
 namespace {
@@ -182,6 +199,17 @@ RockDescriptors describe_rock(const ConvexPolyhedron& rock, const SmallFaceFilte
     }
   }
   d.edges_filtered = d.vertices_filtered + d.faces_filtered - 2;
+  if (pooled) {
+    // The per-face values of the regularised rock, by the match's own code (ShapeStatistics::add).
+    ShapeStatistics reg;
+    reg.add(any_small ? regularised(rock, filter) : rock);
+    auto append = [](std::vector<double>& to, const std::vector<double>& from) {
+      to.insert(to.end(), from.begin(), from.end());
+    };
+    append(pooled->face_area_fraction_filtered, reg.face_area_fractions);
+    append(pooled->face_angle_filtered_rad, reg.face_angles_rad);
+    append(pooled->dihedral_angle_filtered_rad, reg.dihedral_angles_rad);
+  }
 
   const Vec3 e = principal_extents(rock);
   d.L_m = e(0), d.I_m = e(1), d.S_m = e(2);
@@ -286,6 +314,12 @@ std::vector<Statistic> SetDescriptors::statistics() const {
   out.push_back({"face_angle_deg", "deg", "face polygon angle", true, "deg", 1.0, to_degrees(pooled.face_angle_rad)});
   out.push_back(
       {"dihedral_angle_deg", "deg", "dihedral angle", true, "deg", 1.0, to_degrees(pooled.dihedral_angle_rad)});
+  out.push_back({"face_area_fraction_filtered", "1", "face area / surface (filtered)", true, "1", 1.0,
+                 pooled.face_area_fraction_filtered});
+  out.push_back({"face_angle_filtered_deg", "deg", "face polygon angle (filtered)", true, "deg", 1.0,
+                 to_degrees(pooled.face_angle_filtered_rad)});
+  out.push_back({"dihedral_angle_filtered_deg", "deg", "dihedral angle (filtered)", true, "deg", 1.0,
+                 to_degrees(pooled.dihedral_angle_filtered_rad)});
   return out;
 }
 

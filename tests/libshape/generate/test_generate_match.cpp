@@ -6,6 +6,7 @@
 
 #include "ballast/shape/generate/chipping.h"
 #include "ballast/shape/generate/match.h"
+#include "ballast/shape/shape_stats/compare.h"
 
 using namespace ballast;
 using namespace ballast::generate;
@@ -64,6 +65,37 @@ TEST_CASE("generate: the small-face filter drops faces nobody would count, in ev
   for (double a : filtered.dihedral_angles_rad) CHECK(a == Approx(M_PI / 2));
   CHECK(filtered.elongation == raw.elongation);
   CHECK(regularised(cube, SmallFaceFilter{}).num_faces() == 6);
+}
+
+TEST_CASE("generate: compare's filtered statistics are the match's own distances", "[generate]") {
+  // `compare` must test exactly what `--match` fits (issue 19): the same values, so the same KS distance.
+  GeneratorSettings a, b;
+  a.count = 40, a.seed = 5, a.chips.mean_count = 6.0;
+  b.count = 60, b.seed = 6, b.chips.mean_count = 2.0, b.hard_core_ratio = 0.3;
+  std::vector<ConvexPolyhedron> ra, rb;
+  for (auto& r : generate_rocks(a)) ra.push_back(r.shape);
+  for (auto& r : generate_rocks(b)) rb.push_back(r.shape);
+  const SmallFaceFilter filter;
+  const auto distances = statistic_distances(filtered_statistics(ra, filter), filtered_statistics(rb, filter));
+  const SetComparison c = compare_sets(describe_set(ra, filter), describe_set(rb, filter));
+  const std::pair<const char*, const char*> names[] = {{"faces", "faces_filtered"},
+                                                       {"vertices", "vertices_filtered"},
+                                                       {"face_area_fraction", "face_area_fraction_filtered"},
+                                                       {"face_angle", "face_angle_filtered_deg"},
+                                                       {"dihedral_angle", "dihedral_angle_filtered_deg"},
+                                                       {"elongation", "elongation"},
+                                                       {"flatness", "flatness"}};
+  REQUIRE(distances.size() == std::size(names));
+  for (size_t i = 0; i < distances.size(); ++i) {
+    INFO(names[i].first << " vs " << names[i].second);
+    CHECK(distances[i].name == names[i].first);
+    CHECK(c.find(names[i].second).ks.d == Approx(distances[i].ks).margin(1e-12));
+  }
+  // The unfiltered per-face values keep the chip faces below 1 %: more of them, and another distance.
+  CHECK(c.find("face_area_fraction").a.n > c.find("face_area_fraction_filtered").a.n);
+  // And the match record names these statistics for the readers of compare.json.
+  MatchResult m;
+  CHECK(m.to_json()["targets_in_compare"]["dihedral_angle"] == "dihedral_angle_filtered_deg");
 }
 
 TEST_CASE("generate: the settings search moves toward the settings that made the target", "[generate]") {

@@ -22,6 +22,37 @@ TEST_CASE("convert: geodesic synthetic scan is closed, dense and near the truth"
   CHECK(far < 1e-9 * s.truth.length_scale() + 1e-12);  // noise-free vertices lie on the surface
 }
 
+TEST_CASE("convert: a given rock's synthetic scan is the rock, moved, and closed on its surface", "[convert]") {
+  // An elongated slab with a nipped corner (make-scans scans the Voronoi generator's rocks this way).
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1 ? 0.03 : -0.03, i & 2 ? 0.012 : -0.012, i & 4 ? 0.006 : -0.006);
+  const ConvexPolyhedron slab =
+      ConvexPolyhedron::from_points(pts).cut({Vec3(1, 1, 1).normalized(), 0.024}).first.value();
+  REQUIRE(slab.num_faces() == 7);
+  Rng rng(4);
+  scan::SyntheticScanSpec spec;
+  spec.triangles = 8000;
+  spec.noise_rel = 0.0;
+  const auto s = scan::make_synthetic_scan_of(rng, slab, spec);
+  CHECK(s.spec.faces == 7);
+  CHECK(s.spec.r_eq_m == Approx(slab.r_eq()));
+  CHECK(s.truth.num_faces() == 7);
+  CHECK(s.truth.volume() == Approx(slab.volume()).epsilon(1e-12));
+  CHECK(s.mesh.triangles.size() >= 7000);
+  double far = 0;
+  for (const Vec3& v : s.mesh.vertices) far = std::max(far, std::abs(s.truth.max_plane_distance(v)));
+  CHECK(far < 1e-9 * s.truth.length_scale());
+  // The mesh's triangles spread over the long rock: no triangle much longer than the mean edge.
+  double longest = 0, sum = 0;
+  for (const auto& t : s.mesh.triangles) {
+    const double e = (s.mesh.vertices[t[0]] - s.mesh.vertices[t[1]]).norm();
+    longest = std::max(longest, e);
+    sum += e;
+  }
+  CHECK(longest < 8 * sum / s.mesh.triangles.size());
+  CHECK(scan::smallest_crease_deg(slab) == Approx(54.7356).margin(1e-3));  // the nip against a side face
+}
+
 TEST_CASE("convert: synthetic rocks meet the face-count, volume and Hausdorff bars", "[convert]") {
   test::TempDir dir;
   const scan::ScanForm forms[] = {scan::ScanForm::Equant, scan::ScanForm::Flat, scan::ScanForm::Elongated};

@@ -69,9 +69,8 @@ struct MatchResult {
   nlohmann::json to_json() const;
 };
 
-// The rock without its faces below the filter's area fraction (their planes dropped, the rest
-// intersected again); the rock itself when none is that small or the rest would be unbounded.
-ConvexPolyhedron regularised(const ConvexPolyhedron& rock, const SmallFaceFilter& filter);
+// regularised(rock, filter) lives in shape_stats/descriptors.h: `compare` reports the same filtered values.
+using ballast::regularised;
 // Shape statistics after `filter`, as described above. A filter of zeros gives ShapeStatistics::add.
 void add_filtered(ShapeStatistics& s, const ConvexPolyhedron& rock, const SmallFaceFilter& filter);
 ShapeStatistics filtered_statistics(std::span<const ConvexPolyhedron> rocks, const SmallFaceFilter& filter);

@@ -41,6 +41,15 @@ struct SyntheticScan {
 // 2.2:1:1 (before scaling to r_eq), then a uniform random rotation and an offset of a few r_eq.
 SyntheticScan make_synthetic_scan(Rng& rng, const SyntheticScanSpec& spec);
 
+// The same scan of a rock made elsewhere (e.g. by the Voronoi generator), at its own size: the rock in
+// its principal frame (the mesh's directions stretched by its extents), then a uniform random rotation,
+// an offset, the mesh, snapping, holes and noise as above. spec.faces and spec.r_eq_m are the rock's;
+// spec.form and spec.min_crease_deg are only recorded.
+SyntheticScan make_synthetic_scan_of(Rng& rng, const ConvexPolyhedron& rock, const SyntheticScanSpec& spec);
+
+// The smallest angle, in degrees, between the normals of two adjacent faces: the faintest crease.
+double smallest_crease_deg(const ConvexPolyhedron& p);
+
 // The ground truth as JSON: units, planes (outward unit normal n and offset d with n.x <= d, in the
 // stated unit), faces, vertices, volume_m3, r_eq_m, surface_m2, face area fractions, the spec.
 nlohmann::json truth_json(const SyntheticScan& scan, const std::string& units, double seed_note = -1);

@@ -55,12 +55,20 @@ struct RockDescriptors {
 };
 
 // The multi-valued quantities, one entry per face, face corner or edge, appended rock after rock.
+// The `_filtered` ones are those of the regularised rock (below): what `generate --match` compares, so
+// that `compare` tests the very statistics the match targets.
 struct PooledValues {
   std::vector<double> face_area_m2, face_area_fraction;
   std::vector<double> face_angle_rad;      // per face corner
   std::vector<double> dihedral_angle_rad;  // per edge
+  std::vector<double> face_area_fraction_filtered, face_angle_filtered_rad, dihedral_angle_filtered_rad;
   void clear();
 };
+
+// The rock without its faces below the filter's area fraction (their planes dropped, the rest
+// intersected again; short edges are not contracted); the rock itself when none is that small or the
+// rest would be unbounded.
+ConvexPolyhedron regularised(const ConvexPolyhedron& rock, const SmallFaceFilter& filter);
 
 // Descriptors of one rock; when `pooled` is given, its per-face values are appended to it.
 RockDescriptors describe_rock(const ConvexPolyhedron& rock, const SmallFaceFilter& filter = {},

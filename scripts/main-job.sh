@@ -6,6 +6,7 @@
 #   generate  a set of 200 rocks (22/32 mm, equant) whose generator settings are matched to them
 #   compare   the generated set with the converted scans, statistic by statistic (report.html)
 #   hummel    a Hummel test filled with the generated rocks (when this build has `ballast hummel`)
+#   calibrate, diagnose  (to come, issue 19: the place is marked below; skipped until then)
 #   index     one page, out/index.html, linking every stage's report with its key figures
 # Results go to out/ in the repository's top folder (override with BALLAST_OUT). Each stage prints one
 # line; its whole console output is in out/logs/<stage>.log. The first failure stops the job with a
@@ -31,8 +32,8 @@ ballast="$root/build/bin/ballast"
 
 # This job's own outputs only: stale results of an earlier run must not reach the index.
 mkdir -p "$out"
-rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/logs" \
-       "$out/index.html" "$out/times.txt"
+rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/calibrate" "$out/diagnose" \
+       "$out/logs" "$out/index.html" "$out/times.txt"
 mkdir -p "$out/logs"
 
 # stage NAME SUMMARY-PATTERN COMMAND...: runs COMMAND with its output in logs/NAME.log, prints one line
@@ -61,7 +62,7 @@ stage convert '^converted ' "$ballast" convert scans --html --out "$out/convert"
 stage stats '^ *wrote ' "$ballast" stats "$out/convert/shapes.shapes.json" --out "$out/stats"
 stage generate '^wrote ' "$ballast" generate --count 200 --grading 22/32 --form equant --seed 1 \
   --match "$out/convert/shapes.shapes.json" --match-evaluations "$match_evaluations" --out "$out/generated"
-stage compare 'statistics? differ|no statistic' "$ballast" compare "$out/convert/shapes.shapes.json" \
+stage compare "match targets|statistics? differ|no statistic" "$ballast" compare "$out/convert/shapes.shapes.json" \
   "$out/generated/rocks.shapes.json" --label-a "converted scans" --label-b "generated (matched)" --out "$out/compare"
 if "$ballast" hummel --help >/dev/null 2>&1; then
   # shellcheck disable=SC2086  # BALLAST_HUMMEL_ARGS is a list of options
@@ -69,6 +70,15 @@ if "$ballast" hummel --help >/dev/null 2>&1; then
 else
   printf '%-9s %6s    %s\n' hummel - "ballast hummel is not available in this build yet: stage skipped (the index shows it as not run)"
 fi
+# ==== calibrate and diagnose (issue 19, second half) go here ===========================================
+# `ballast calibrate` on the bundled recordings into $out/calibrate/ (calibration.json: `best`
+# {parameter: {value, lo95, hi95, determined}}, `chi2_per_dof`), then `ballast diagnose` into
+# $out/diagnose/ (diagnosis.json: `verdict`, `mechanism`, `misfit_before`, `misfit_after`, `report`),
+# each through `stage NAME PATTERN COMMAND...` as above; report-index already shows both cards.
+for name in calibrate diagnose; do
+  printf '%-9s %6s    %s\n' "$name" - "not part of the main job yet: stage skipped (the index shows it as not run)"
+done
+# ==== end of calibrate and diagnose ===================================================================
 printf '%s\n' "${times[@]}" >"$out/times.txt"
 stage index '^wrote ' "$ballast" report-index "$out" --times "$out/times.txt"
 

@@ -20,6 +20,8 @@ need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # `ballast compare` p
 "$ballast" compare "$tmp/convert/shapes.shapes.json" "$tmp/generated/rocks.shapes.json" --out "$tmp/compare" \
   >"$tmp/compare.log" 2>&1 || fail "compare: $(tail -1 "$tmp/compare.log")"
 
+grep -q "^the 7 statistics B's match targets: none differs at alpha 0.05; [0-9]* others differ$" "$tmp/compare.log" \
+  || fail "compare's console does not lead with the targeted statistics: $(grep 'match targets' "$tmp/compare.log")"
 python3 - "$tmp" <<'EOT' || fail "the matched set differs from the bundled scans on a targeted statistic"
 import json, sys
 d = sys.argv[1]

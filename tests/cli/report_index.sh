@@ -32,7 +32,7 @@ rm -rf "$out/hummel"  # the Hummel stage is not part of this test's pipeline: it
 printf 'convert 1.5\nstats 0.25\ngenerate 12.0\ncompare 2.0\n' >"$tmp/times.txt"
 
 msg=$("$ballast" report-index "$out" --times "$tmp/times.txt")
-echo "$msg" | grep -q "wrote $out/index.html: 4 of 5 stages (convert, stats, generate, compare); not run: hummel" \
+echo "$msg" | grep -q "wrote $out/index.html: 4 of 7 stages (convert, stats, generate, compare); not run: hummel, calibrate, diagnose" \
   || fail "summary line: $msg"
 html=$out/index.html
 [ -s "$html" ] || fail "no index.html"
@@ -82,10 +82,39 @@ n_diff = sum(x["differs"] for x in cmp["statistics"])
 free = [x for x in cmp["statistics"] if x["unit"] in ("1", "deg")]
 need("%d of %d statistics differ (scale-free: %d of %d)" % (n_diff, len(cmp["statistics"]),
      sum(x["differs"] for x in free), len(free)), "compare verdict counts")
+# The statistics the match targets, named by its record, come first; the others that differ follow,
+# scale-free first, each with its KS distance; the page never says the matching failed when they agree.
+by = {x["name"]: x for x in cmp["statistics"]}
+targets = list(m["targets_in_compare"].values())
+t_diff = [t for t in targets if by[t]["differs"]]
+others = [x for x in cmp["statistics"] if x["differs"] and x["name"] not in targets]
+if t_diff:
+    need("%d of the %d targeted statistics differ" % (len(t_diff), len(targets)), "targeted headline")
+else:
+    need("matched on the %d targeted statistics (none differs at α = 0.05)" % len(targets), "targeted headline")
+need("%d other%s differ" % (len(others), "" if len(others) == 1 else "s"), "others headline")
+need("targeted by the match (generate --match) %d of %d agree" % (len(targets) - len(t_diff), len(targets)), "targeted count")
+sec = text[text.index("The statistics the match targets"):]
+for t in targets:
+    need(by[t]["label"], "targeted row " + t)
+if others:
+    sec = text[text.index("Other statistics that differ, scale-free first"):text.index("The seed paper's check")]
+    pos = []
+    for x in others:
+        row = "%s%s" % (x["label"], "" if x["unit"] in ("1",) else "")
+        assert x["label"] in sec, "other row " + x["name"]
+        assert ("%.3f" % x["ks"]["d"]) in sec, "KS D of " + x["name"]
+        pos.append((sec.index(x["label"] + " ") if (x["label"] + " ") in sec else sec.index(x["label"]), x["unit"] in ("1", "deg")))
+    pos.sort()
+    flags = [free for _, free in pos]
+    assert flags == sorted(flags, reverse=True), "scale-free statistics are not listed first"
+assert "match failed" not in text and "matching failed" not in text
 for name in cmp["seed_table"]:
     st = next(x for x in cmp["statistics"] if x["name"] == name)
     need(st["verdict"], "seed table verdict " + name)
 need("not run: hummel/summary.json is absent", "hummel not run")
+need("not run: calibrate/calibration.json is absent", "calibrate not run")
+need("not run: diagnose/diagnosis.json is absent", "diagnose not run")
 need("generate 12.0", "times table")
 need("total 15.8", "times total")
 EOT
@@ -94,7 +123,7 @@ EOT
 rm -rf "$out/compare"
 touch -d '2000-01-01' "$out/stats/summary.json"
 msg=$("$ballast" report-index "$out") || fail "report-index with compare removed"
-echo "$msg" | grep -q '3 of 5 stages (convert, stats, generate); not run: compare, hummel' || fail "summary line: $msg"
+echo "$msg" | grep -q '3 of 7 stages (convert, stats, generate); not run: compare, hummel, calibrate, diagnose' || fail "summary line: $msg"
 grep -q 'not run</b>: compare/compare.json is absent' "$out/index.html" || fail "compare not shown as not run"
 grep -q 'href="generated/rocks.shapes.json"' "$out/index.html" || fail "generate no longer linked"
 grep -q 'older than the output of convert' "$out/index.html" || fail "stale stats not flagged"
@@ -112,6 +141,36 @@ grep -q 'to 30 kN: peak force 30.5 kN, 7 breaks; to 60 kN: peak force 60.0 kN, 1
   || fail "Hummel figures"
 grep -q '<td>filling.rocks_in_sample</td><td>180</td>' "$out/index.html" || fail "Hummel filling figures"
 grep -q 'href="hummel/report.html"' "$out/index.html" || fail "Hummel report not linked"
+
+# Calibration and diagnosis cards: the best fit per parameter, chi2/dof, the verdict, the misfits, the
+# report linked relative to diagnose/.
+mkdir -p "$out/calibrate" "$out/diagnose"
+cat >"$out/calibrate/calibration.json" <<'EOT'
+{"best": {"young_modulus_Pa": {"value": 2.1e10, "lo95": 1.8e10, "hi95": 2.5e10, "determined": true},
+          "friction": {"value": 0.52, "lo95": 0.2, "hi95": 0.9, "determined": false}},
+ "chi2_per_dof": 1.13}
+EOT
+cat >"$out/diagnose/diagnosis.json" <<'EOT'
+{"verdict": "concealed effect found", "mechanism": "rolling resistance", "misfit_before": 4.2,
+ "misfit_after": 1.05, "report": "report.html"}
+EOT
+echo '<!DOCTYPE html><title>x</title>' >"$out/diagnose/report.html"
+msg=$("$ballast" report-index "$out") || fail "report-index with calibration and diagnosis"
+echo "$msg" | grep -q '6 of 7 stages (convert, stats, generate, hummel, calibrate, diagnose); not run: compare' \
+  || fail "summary line: $msg"
+grep -q '2 parameters, 1 determined; χ²/dof 1.13' "$out/index.html" || fail "calibration headline"
+grep -q '<td>young_modulus_Pa</td><td class="num">2.1e+10</td><td class="num">1.8e+10 – 2.5e+10</td><td>yes</td>' "$out/index.html" \
+  || fail "calibration row"
+grep -q 'verdict: concealed effect found (rolling resistance); misfit 4.2 → 1.05' "$out/index.html" || fail "diagnosis headline"
+grep -q 'href="diagnose/report.html"' "$out/index.html" || fail "diagnosis report not linked"
+echo '{"best": [1, 2]}' >"$out/calibrate/calibration.json"
+set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "calibration.json: 'best' is not an object" || fail "bad calibration: $rc $emsg"
+echo '{"verdict": "ok", "report": "/etc/passwd"}' >"$out/diagnose/diagnosis.json"
+rm "$out/calibrate/calibration.json"
+set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "diagnosis.json: 'report' must be a path relative to diagnose/" || fail "bad report path: $rc $emsg"
+rm -rf "$out/calibrate" "$out/diagnose"
 
 expect_error() {  # expected-code pattern command...
   local code=$1 pattern=$2; shift 2

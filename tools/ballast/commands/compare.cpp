@@ -151,6 +151,32 @@ int run(Args& args) {
     const std::string label = s.label + (s.display_unit == "1" ? "" : " (" + s.display_unit + ")");
     std::printf("  %-28s %22s %22s  %s\n", label.c_str(), a, b, s.verdict.c_str());
   }
+  // When one set was generated with --match against the other, the statistics its match fitted come
+  // first: they are what the match promises, the rest may differ by construction (docs/generate.md).
+  for (const auto* side : {&B, &A}) {
+    const auto& prov = side->set.provenance;
+    if (!prov.is_object() || !prov.contains("match") || !prov["match"].is_object() ||
+        !prov["match"].contains("targets_in_compare") || !prov["match"]["targets_in_compare"].is_object())
+      continue;
+    std::vector<std::string> targets, bad;
+    for (const auto& [k, v] : prov["match"]["targets_in_compare"].items())
+      if (v.is_string()) targets.push_back(v.get<std::string>());
+    size_t known = 0;
+    for (const auto& t : targets)
+      for (const auto& st : cmp.statistics) {
+        if (st.name != t) continue;
+        ++known;
+        if (st.differs) bad.push_back(t);
+      }
+    std::string list;
+    for (const auto& t : bad) list += (list.empty() ? "" : ", ") + t;
+    const size_t others = differing.size() - bad.size();
+    std::printf("the %zu statistics %s's match targets: %s; %zu other%s differ%s\n", known, side == &B ? "B" : "A",
+                bad.empty() ? ("none differs at alpha " + io::exact_decimal(options.alpha)).c_str()
+                            : (std::to_string(bad.size()) + " differ (" + list + ")").c_str(),
+                others, others == 1 ? "" : "s", others == 1 ? "s" : "");
+    break;
+  }
   std::printf("%zu of %zu statistics differ%s%s\n", differing.size(), cmp.statistics.size(),
               differing.empty() ? "" : ": ",
               [&] {

@@ -1,6 +1,6 @@
 // `ballast report-index DIR`: one page, DIR/index.html, that links the outputs of the main job's stages
-// (scripts/main-job.sh: convert, stats, generate --match, compare, hummel) and shows their key figures,
-// read from the stages' own JSON files. A stage whose output is absent is shown as "not run"; a file
+// (scripts/main-job.sh: convert, stats, generate --match, compare, hummel, calibrate, diagnose) and shows
+// their key figures, read from the stages' own JSON files. A stage whose output is absent is shown as "not run"; a file
 // that is present but unreadable or not what its stage writes is an error (one line, exit 2).
 #include <sys/stat.h>
 
@@ -364,6 +364,33 @@ void read_generate(const fs::path& dir, Stage& st) {
 
 // ---- compare -----------------------------------------------------------------------------------
 
+// The statistics the generated side's match fitted, as compare.json names them: the match record in
+// either set's provenance (generate --match writes `targets_in_compare`); empty when neither has one.
+std::vector<std::string> match_targets(const json& cmp, const std::string& file, std::string* filter_note) {
+  for (const char* side : {"b", "a"}) {
+    if (!cmp.contains(side) || !cmp.at(side).is_object()) continue;
+    const json& prov = cmp.at(side).value("provenance", json::object());
+    if (!prov.is_object() || !prov.contains("match") || !prov.at("match").is_object()) continue;
+    const json& m = prov.at("match");
+    if (!m.contains("targets_in_compare")) continue;
+    const json& t = m.at("targets_in_compare");
+    if (!t.is_object()) throw CliError(file + ": '" + side + ".provenance.match.targets_in_compare' is not an object");
+    std::vector<std::string> names;
+    for (const auto& [k, v] : t.items()) {
+      if (!v.is_string()) throw CliError(file + ": targets_in_compare." + k + " is not a statistic name");
+      names.push_back(v.get<std::string>());
+    }
+    // The match's filter and compare's must be one, else the "filtered" statistics are not the fitted ones.
+    const auto mf = any_number(m.value("filter", json::object()), {"min_face_area_fraction"});
+    const auto cf = any_number(cmp.value("small_face_filter", json::object()), {"min_face_area_fraction"});
+    if (mf && cf && *mf != *cf)
+      *filter_note = "The match filtered faces below " + sig(100 * *mf) + " % of the surface and compare below " +
+                     sig(100 * *cf) + " %: the filtered statistics here are not exactly the ones the match fitted.";
+    return names;
+  }
+  return {};
+}
+
 void read_compare(const fs::path& dir, Stage& st) {
   const std::string rel = "compare/compare.json", file = (dir / rel).string();
   const auto j = load_json(dir, rel);
@@ -373,35 +400,141 @@ void read_compare(const fs::path& dir, Stage& st) {
   const json& stats = need(*j, "statistics", file);
   if (!stats.is_array()) throw CliError(file + ": 'statistics' is not an array");
   size_t differ = 0, scale_free = 0, scale_free_differ = 0;
-  std::vector<std::string> same;
   std::map<std::string, const json*> by_name;
+  std::vector<std::string> order;
   for (const json& s : stats) {
     const bool d = need(s, "differs", file).get<bool>();
     const std::string unit = s.value("unit", std::string("1"));
     const std::string name = need(s, "name", file).get<std::string>();
+    need(need(s, "ks", file), "d", file);
     by_name[name] = &s;
+    order.push_back(name);
     differ += d;
     if (unit == "1" || unit == "deg") {
       ++scale_free;
       scale_free_differ += d;
     }
-    if (!d) same.push_back(s.value("label", name));
   }
+  auto is_scale_free = [&](const std::string& n) {
+    const std::string u = by_name.at(n)->value("unit", std::string("1"));
+    return u == "1" || u == "deg";
+  };
+  auto ks_d = [&](const std::string& n) { return need_number(need(*by_name.at(n), "ks", file), "d", file); };
+  auto label_of = [&](const std::string& n) {
+    const json& s = *by_name.at(n);
+    const auto u = display_unit(s.value("unit", std::string("1"))).second;
+    return s.value("label", n) + (u.empty() ? "" : " (" + u + ")");
+  };
+  // "14.4 → 22.7 (+58 %)": the means of A and B in display units, and B's change.
+  auto means = [&](const std::string& n) {
+    const json& s = *by_name.at(n);
+    const double f = display_unit(s.value("unit", std::string("1"))).first;
+    const double ma = need_number(need(s, "a", file), "mean", file), mb = need_number(need(s, "b", file), "mean", file);
+    std::string t = sig(f * ma, 4) + " → " + sig(f * mb, 4);
+    if (ma != 0) t += " (" + std::string(mb >= ma ? "+" : "") + fixed(100 * (mb - ma) / std::fabs(ma), 0) + " %)";
+    return t;
+  };
   const std::string alpha = sig(need_number(*j, "alpha", file));
-  st.headline = std::to_string(differ) + " of " + std::to_string(stats.size()) + " statistics differ (scale-free: " +
-                std::to_string(scale_free_differ) + " of " + std::to_string(scale_free) + "), α = " + alpha;
+
+  std::string filter_note;
+  std::vector<std::string> targets = match_targets(*j, file, &filter_note);
+  std::vector<std::string> unknown;
+  for (const auto& t : targets)
+    if (!by_name.count(t)) unknown.push_back(t);
+  if (!unknown.empty()) {  // compare.json of an older compare without the filtered per-face statistics
+    filter_note += std::string(filter_note.empty() ? "" : " ") + "compare.json lacks " + std::to_string(unknown.size()) +
+                   " of the statistics the match targets (" + unknown.front() +
+                   (unknown.size() > 1 ? ", …" : "") + "): re-run ballast compare.";
+    std::erase_if(targets, [&](const std::string& t) { return !by_name.count(t); });
+  }
+  // In compare's own order (counts, then per rock, then per face), not the match record's.
+  std::stable_sort(targets.begin(), targets.end(), [&](const std::string& x, const std::string& y) {
+    return std::find(order.begin(), order.end(), x) < std::find(order.begin(), order.end(), y);
+  });
+  std::vector<std::string> targets_differ, others_differ;
+  for (const auto& t : targets)
+    if (need(*by_name.at(t), "differs", file).get<bool>()) targets_differ.push_back(t);
+  for (const auto& n : order)
+    if (need(*by_name.at(n), "differs", file).get<bool>() && std::find(targets.begin(), targets.end(), n) == targets.end())
+      others_differ.push_back(n);
+  // Scale-free first (they compare shape whatever the sizes), then by how far apart, largest first.
+  std::stable_sort(others_differ.begin(), others_differ.end(), [&](const std::string& x, const std::string& y) {
+    if (is_scale_free(x) != is_scale_free(y)) return is_scale_free(x);
+    return ks_d(x) > ks_d(y);
+  });
+  auto name_list = [&](const std::vector<std::string>& names, size_t cap) {
+    std::string t;
+    for (size_t i = 0; i < names.size() && i < cap; ++i)
+      t += (t.empty() ? "" : ", ") + label_of(names[i]) + " (KS D " + fixed(ks_d(names[i]), 2) + ")";
+    if (names.size() > cap) t += ", …";
+    return t;
+  };
+
+  const std::string all_line = std::to_string(differ) + " of " + std::to_string(stats.size()) +
+                               " statistics differ (scale-free: " + std::to_string(scale_free_differ) + " of " +
+                               std::to_string(scale_free) + "), α = " + alpha;
+  if (!targets.empty()) {
+    const std::string n = std::to_string(targets.size());
+    st.headline = targets_differ.empty()
+                      ? "matched on the " + n + " targeted statistics (none differs at α = " + alpha + ")"
+                      : std::to_string(targets_differ.size()) + " of the " + n + " targeted statistics differ: " +
+                            name_list(targets_differ, 7);
+    st.headline += "; " + std::to_string(others_differ.size()) + " other" + (others_differ.size() == 1 ? "" : "s") +
+                   " differ" + (others_differ.size() == 1 ? "s" : "") +
+                   (others_differ.empty() ? "" : ": " + name_list(others_differ, 4));
+    st.headline = html_escape(st.headline);
+  } else {
+    st.headline = html_escape(all_line) +
+                  (others_differ.empty() ? "" : html_escape("; scale-free first: " + name_list(others_differ, 4)));
+  }
   const json& a = need(*j, "a", file);
   const json& b = need(*j, "b", file);
   std::vector<std::pair<std::string, std::string>> figs = {
       {"A", html_escape(a.value("label", std::string("?")))},
       {"B", html_escape(b.value("label", std::string("?")))},
-      {"statistics that differ (KS or AD p < α = " + alpha + ")", std::to_string(differ) + " of " + std::to_string(stats.size())},
-      {"of them scale-free (counts, ratios, angles)", std::to_string(scale_free_differ) + " of " + std::to_string(scale_free)},
+      {"statistics that differ (KS or AD p < α = " + alpha + ")", html_escape(all_line)},
   };
-  std::string same_text;
-  for (const auto& s : same) same_text += (same_text.empty() ? "" : ", ") + s;
-  figs.push_back({"no significant difference", same_text.empty() ? "none" : html_escape(same_text)});
+  if (!targets.empty())
+    figs.push_back({"targeted by the match (generate --match)",
+                    std::to_string(targets.size() - targets_differ.size()) + " of " + std::to_string(targets.size()) +
+                        " agree"});
   st.body = figures_table(figs);
+  if (!filter_note.empty()) st.body += "<p class=\"warn\">" + html_escape(filter_note) + "</p>";
+
+  auto stat_row = [&](const std::string& n) {
+    const json& s = *by_name.at(n);
+    const json& ad = s.value("anderson_darling", json::object());
+    const auto adp = any_number(ad, {"p"});
+    const bool clipped = ad.is_object() && ad.value("p_clipped", false);
+    const std::string ad_text = !adp ? "–" : clipped && *adp <= 0.001 ? "< 0.001" : clipped ? "> " + sig(*adp) : sig(*adp, 2);
+    const auto ksp = any_number(need(s, "ks", file), {"p"});
+    return std::vector<std::string>{(need(s, "differs", file).get<bool>() ? "!differs!" : "") + html_escape(label_of(n)),
+                                    html_escape(means(n)), fixed(ks_d(n), 3), ksp ? sig(*ksp, 2) : "–", ad_text,
+                                    html_escape(s.value("verdict", std::string()))};
+  };
+  const std::vector<std::string> columns = {"statistic", "mean A → B", "KS D", "KS p", "AD p", "verdict"};
+  if (!targets.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& t : targets) rows.push_back(stat_row(t));
+    st.body += "<h3>The statistics the match targets</h3>" + report::html_table(columns, rows, 1, 6) +
+               "<p class=\"meta\">These are the very values <code>generate --match</code> fits (its summed "
+               "Kolmogorov–Smirnov distance), after the same small-face filter on both sides.</p>";
+  }
+  if (!others_differ.empty()) {
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& n : others_differ) rows.push_back(stat_row(n));
+    st.body += "<h3>" + std::string(targets.empty() ? "Statistics that differ" : "Other statistics that differ") +
+               ", scale-free first</h3>" + report::html_table(columns, rows, 1, 6);
+    bool as_built = false;
+    for (const auto& n : others_differ)
+      as_built = as_built || (by_name.count(n + "_filtered") || n == "faces" || n == "vertices" || n == "edges" ||
+                              n == "face_angle_deg" || n == "dihedral_angle_deg" || n == "mean_face_area_m2");
+    if (as_built && !targets.empty())
+      st.body += "<p class=\"note\">The match does not target these. The counts as built and the unfiltered "
+                 "per-face values include the faces below the small-face filter, which a generated rock has (a "
+                 "Voronoi cell and its chips leave many) and a converted scan cannot (the converter keeps no face "
+                 "below 0.5 % of the surface); their filtered counterparts are among the targeted ones above.</p>";
+  }
   std::vector<std::vector<std::string>> rows;
   if (j->contains("seed_table") && j->at("seed_table").is_array())
     for (const json& n : j->at("seed_table")) {
@@ -425,7 +558,8 @@ void read_compare(const fs::path& dir, Stage& st) {
                  "the scale-free ones (counts, ratios, angles) compare shape.</p>";
   }
   if (!rows.empty())
-    st.body += "<h3>The seed paper's check</h3>" +
+    st.body += "<h3>The seed paper's check</h3><p class=\"meta\">Its per-face values (face area, angles) are as built, "
+               "unfiltered.</p>" +
                report::html_table({"statistic", "A mean ± 95 %", "B mean ± 95 %", "KS D", "verdict"}, rows, 1, 4);
   if (j->contains("notes") && j->at("notes").is_array())
     for (const json& n : j->at("notes")) st.body += "<p class=\"note\">" + html_escape(n.is_string() ? n.get<std::string>() : n.dump()) + "</p>";
@@ -497,6 +631,70 @@ void read_hummel(const fs::path& dir, Stage& st) {
                "<p class=\"meta\">Settings and the whole record: summary.json and report.html.</p>";
 }
 
+// ---- calibrate, diagnose -----------------------------------------------------------------------
+// The lead's commands (issue 19): ballast calibrate writes calibrate/calibration.json, ballast diagnose
+// diagnose/diagnosis.json. Read here: calibration `best` {parameter: {value, lo95, hi95, determined}} and
+// `chi2_per_dof`; diagnosis `verdict`, `mechanism`, `misfit_before`, `misfit_after` and `report` (a path
+// relative to the diagnosis file's folder).
+
+std::string number_or_text(const json& v, int digits = 4) {
+  if (v.is_number()) return sig(v.get<double>(), digits);
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  return v.is_null() ? "–" : v.dump();
+}
+
+void read_calibrate(const fs::path& dir, Stage& st) {
+  const std::string rel = "calibrate/calibration.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
+  st.ran = true;
+  const json& best = need(*j, "best", file);
+  if (!best.is_object()) throw CliError(file + ": 'best' is not an object of parameters");
+  std::vector<std::vector<std::string>> rows;
+  size_t determined = 0;
+  for (const auto& [name, p] : best.items()) {
+    if (!p.is_object()) throw CliError(file + ": best." + name + " is not an object {value, lo95, hi95, determined}");
+    const bool det = p.value("determined", false);
+    determined += det;
+    rows.push_back({html_escape(name), html_escape(number_or_text(need(p, "value", file))),
+                    html_escape(number_or_text(p.value("lo95", json())) + " – " + number_or_text(p.value("hi95", json()))),
+                    det ? "yes" : "<span class=\"missing\">no</span>"});
+  }
+  const auto chi2 = any_number(*j, {"chi2_per_dof"});
+  st.headline = std::to_string(best.size()) + " parameters, " + std::to_string(determined) + " determined" +
+                (chi2 ? "; χ²/dof " + sig(*chi2, 3) : "");
+  st.body = figures_table({{"parameters fitted", std::to_string(best.size())},
+                           {"determined (95 % interval inside the search range)", std::to_string(determined)},
+                           {"χ² per degree of freedom", chi2 ? sig(*chi2, 4) : "–"}});
+  if (!rows.empty())
+    st.body += "<h3>Best fit</h3>" +
+               report::html_table({"parameter", "value", "95 % interval", "determined"}, rows, 1, 3);
+}
+
+void read_diagnose(const fs::path& dir, Stage& st) {
+  const std::string rel = "diagnose/diagnosis.json", file = (dir / rel).string();
+  const auto j = load_json(dir, rel);
+  if (!j) return;
+  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
+  st.ran = true;
+  const std::string verdict = number_or_text(need(*j, "verdict", file));
+  const std::string mechanism = j->contains("mechanism") ? number_or_text(j->at("mechanism")) : "–";
+  const auto before = any_number(*j, {"misfit_before"}), after = any_number(*j, {"misfit_after"});
+  st.headline = html_escape("verdict: " + verdict + (mechanism != "–" ? " (" + mechanism + ")" : "") +
+                            (before && after ? "; misfit " + sig(*before, 3) + " → " + sig(*after, 3) : ""));
+  st.body = figures_table({{"verdict", "<b>" + html_escape(verdict) + "</b>"},
+                           {"mechanism", html_escape(mechanism)},
+                           {"misfit before → after", (before ? sig(*before, 4) : "–") + " → " + (after ? sig(*after, 4) : "–")}});
+  if (j->contains("report") && j->at("report").is_string()) {
+    const std::string r = j->at("report").get<std::string>();
+    if (r.empty() || fs::path(r).is_absolute() || r.find("..") != std::string::npos)
+      throw CliError(file + ": 'report' must be a path relative to diagnose/, got '" + r + "'");
+    st.links.push_back({"diagnose/" + r, "diagnosis report"});
+  }
+}
+
 // ---- times -------------------------------------------------------------------------------------
 
 // "name<TAB or spaces>seconds" per line, as scripts/main-job.sh writes.
@@ -540,8 +738,11 @@ int run(Args& args) {
       make_stage("generate", "3. A matched generated set (ballast generate --match)", "generated/rocks.shapes.json", {"convert"}),
       make_stage("compare", "4. Generated vs converted (ballast compare)", "compare/compare.json", {"convert", "generate"}),
       make_stage("hummel", "5. Hummel test on the generated set (ballast hummel)", "hummel/summary.json", {"generate"}),
+      make_stage("calibrate", "6. Calibration on the bundled recordings (ballast calibrate)", "calibrate/calibration.json", {}),
+      make_stage("diagnose", "7. Diagnosis of the calibration (ballast diagnose)", "diagnose/diagnosis.json", {"calibrate"}),
   };
-  void (*const readers[])(const fs::path&, Stage&) = {read_convert, read_stats, read_generate, read_compare, read_hummel};
+  void (*const readers[])(const fs::path&, Stage&) = {read_convert, read_stats,     read_generate, read_compare,
+                                                      read_hummel,  read_calibrate, read_diagnose};
   for (size_t i = 0; i < stages.size(); ++i) {
     try {
       readers[i](dir, stages[i]);
@@ -555,6 +756,8 @@ int run(Args& args) {
   stages[2].links = {{"generated/rocks.shapes.json", "rocks.shapes.json (provenance: generator, match)"}};
   stages[3].links = {{"compare/report.html", "report.html"}, {"compare/compare.json", "compare.json"}};
   stages[4].links = {{"hummel/report.html", "report.html"}, {"hummel/summary.json", "summary.json"}};
+  stages[5].links.insert(stages[5].links.begin(), {{"calibrate/report.html", "report.html"}, {"calibrate/calibration.json", "calibration.json"}});
+  stages[6].links.insert(stages[6].links.begin(), {"diagnose/diagnosis.json", "diagnosis.json"});
   size_t ran = 0;
   for (auto& s : stages) {
     ran += s.ran;
@@ -562,7 +765,8 @@ int run(Args& args) {
   }
   if (ran == 0)
     throw CliError(dir.string() + ": holds none of convert/convert.json, stats/summary.json, generated/rocks.shapes.json, "
-                   "compare/compare.json, hummel/summary.json (expected the output folder of scripts/main-job.sh)");
+                   "compare/compare.json, hummel/summary.json, calibrate/calibration.json, diagnose/diagnosis.json "
+                   "(expected the output folder of scripts/main-job.sh)");
 
   auto time_of = [&](const std::string& key) -> std::string {
     for (const auto& [n, s] : times)
@@ -580,7 +784,8 @@ int run(Args& args) {
   };
 
   std::string body = "<h1>ballast: the main job</h1>\n<p class=\"meta\">" + html_escape(fs::absolute(dir).lexically_normal().string()) +
-                     " — scans → polyhedra → statistics → matched generated rocks → comparison → Hummel test. "
+                     " — scans → polyhedra → statistics → matched generated rocks → comparison → Hummel test → "
+                     "calibration → diagnosis. "
                      "Written by <code>ballast report-index</code> " BALLAST_VERSION
                      " from the stages' own files; every figure below is read from them.</p>\n";
   std::vector<std::vector<std::string>> overview;
@@ -598,6 +803,9 @@ int run(Args& args) {
     if (!s.ran) {
       body += "<p class=\"warn\"><b>not run</b>: " + html_escape(s.primary) + " is absent in this folder.";
       if (s.key == "hummel") body += " (The Hummel command may not be in this build yet: <code>ballast hummel --help</code>.)";
+      if (s.key == "calibrate" || s.key == "diagnose")
+        body += " (The main job runs <code>ballast " + s.key + "</code> when this build has it: <code>ballast " + s.key +
+                " --help</code>.)";
       body += "</p></div>\n";
       continue;
     }
@@ -646,9 +854,14 @@ const Command kReportIndex{
     "  stats/summary.json           rocks and the main shape statistics\n"
     "  generated/rocks.shapes.json  rocks, mass, grading; with --match: KS distances before and after, on\n"
     "                               the search and the check sample, and the settings found\n"
-    "  compare/compare.json         statistics that differ (all and scale-free), the seed paper's table\n"
+    "  compare/compare.json         the statistics the match targets (named by the generated set's match\n"
+    "                               record) and whether they agree; the others that differ, scale-free first,\n"
+    "                               with the means of both sets and the KS distance; the seed paper's table\n"
     "  hummel/summary.json          peak force, breaks and the summary's other figures\n"
-    "Links also convert/index.html, compare/report.html, hummel/report.html and logs/<stage>.log when present.\n"
+    "  calibrate/calibration.json   best fit per parameter (value, 95 % interval, determined) and chi2/dof\n"
+    "  diagnose/diagnosis.json      verdict, mechanism, misfit before and after, and its report\n"
+    "Links also convert/index.html, compare/report.html, hummel/report.html, calibrate/report.html and\n"
+    "logs/<stage>.log when present.\n"
     "A stage whose file is absent is shown as \"not run\"; one older than its inputs is flagged. A file that\n"
     "is present but not valid is an error.\n"
     "  --times FILE   wall-clock times, one 'STAGE SECONDS' line per step, shown in the page\n",

@@ -11,7 +11,7 @@
 # Results go to out/ in the repository's top folder (override with BALLAST_OUT). Each stage prints one
 # line; its whole console output is in out/logs/<stage>.log. The first failure stops the job with a
 # message naming the stage and its log. Knobs: BALLAST_MATCH_EVALUATIONS (the match search's budget,
-# default 120: about 20 s on one core), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`).
+# default 120: about 30 s on the shared 2-core VM), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"

@@ -266,8 +266,10 @@ void read_stats(const fs::path& dir, Stage& st) {
                 fixed(mean_of("elongation"), 3) + ", S/I " + fixed(mean_of("flatness"), 3) + ", sphericity " +
                 fixed(mean_of("sphericity"), 3);
   std::vector<std::vector<std::string>> rows;
-  for (const char* k : {"faces_filtered", "vertices_filtered", "faces", "vertices", "elongation", "flatness", "L_over_S",
-                        "sphericity", "r_eq_m", "sieve_size_m", "face_area_fraction", "face_angle_deg", "dihedral_angle_deg"}) {
+  for (const char* k :
+       {"faces_filtered", "vertices_filtered", "faces", "vertices", "elongation", "flatness", "L_over_S", "sphericity",
+        "r_eq_m", "sieve_size_m", "face_area_fraction", "face_angle_deg", "dihedral_angle_deg",
+        "face_area_fraction_filtered", "face_angle_filtered_deg", "dihedral_angle_filtered_deg"}) {
     if (!stats.contains(k)) continue;
     const json& s = stats.at(k);
     const auto [f, u] = display_unit(s.value("unit", std::string("1")));
@@ -442,8 +444,8 @@ void read_compare(const fs::path& dir, Stage& st) {
   for (const auto& t : targets)
     if (!by_name.count(t)) unknown.push_back(t);
   if (!unknown.empty()) {  // compare.json of an older compare without the filtered per-face statistics
-    filter_note += std::string(filter_note.empty() ? "" : " ") + "compare.json lacks " + std::to_string(unknown.size()) +
-                   " of the statistics the match targets (" + unknown.front() +
+    filter_note += std::string(filter_note.empty() ? "" : " ") + "compare.json lacks " +
+                   std::to_string(unknown.size()) + " of the statistics the match targets (" + unknown.front() +
                    (unknown.size() > 1 ? ", …" : "") + "): re-run ballast compare.";
     std::erase_if(targets, [&](const std::string& t) { return !by_name.count(t); });
   }
@@ -455,7 +457,8 @@ void read_compare(const fs::path& dir, Stage& st) {
   for (const auto& t : targets)
     if (need(*by_name.at(t), "differs", file).get<bool>()) targets_differ.push_back(t);
   for (const auto& n : order)
-    if (need(*by_name.at(n), "differs", file).get<bool>() && std::find(targets.begin(), targets.end(), n) == targets.end())
+    if (need(*by_name.at(n), "differs", file).get<bool>() &&
+        std::find(targets.begin(), targets.end(), n) == targets.end())
       others_differ.push_back(n);
   // Scale-free first (they compare shape whatever the sizes), then by how far apart, largest first.
   std::stable_sort(others_differ.begin(), others_differ.end(), [&](const std::string& x, const std::string& y) {
@@ -477,8 +480,8 @@ void read_compare(const fs::path& dir, Stage& st) {
     const std::string n = std::to_string(targets.size());
     st.headline = targets_differ.empty()
                       ? "matched on the " + n + " targeted statistics (none differs at α = " + alpha + ")"
-                      : std::to_string(targets_differ.size()) + " of the " + n + " targeted statistics differ: " +
-                            name_list(targets_differ, 7);
+                      : std::to_string(targets_differ.size()) + " of the " + n +
+                            " targeted statistics differ: " + name_list(targets_differ, 7);
     st.headline += "; " + std::to_string(others_differ.size()) + " other" + (others_differ.size() == 1 ? "" : "s") +
                    " differ" + (others_differ.size() == 1 ? "s" : "") +
                    (others_differ.empty() ? "" : ": " + name_list(others_differ, 4));
@@ -495,9 +498,9 @@ void read_compare(const fs::path& dir, Stage& st) {
       {"statistics that differ (KS or AD p < α = " + alpha + ")", html_escape(all_line)},
   };
   if (!targets.empty())
-    figs.push_back({"targeted by the match (generate --match)",
-                    std::to_string(targets.size() - targets_differ.size()) + " of " + std::to_string(targets.size()) +
-                        " agree"});
+    figs.push_back(
+        {"targeted by the match (generate --match)",
+         std::to_string(targets.size() - targets_differ.size()) + " of " + std::to_string(targets.size()) + " agree"});
   st.body = figures_table(figs);
   if (!filter_note.empty()) st.body += "<p class=\"warn\">" + html_escape(filter_note) + "</p>";
 
@@ -506,11 +509,18 @@ void read_compare(const fs::path& dir, Stage& st) {
     const json& ad = s.value("anderson_darling", json::object());
     const auto adp = any_number(ad, {"p"});
     const bool clipped = ad.is_object() && ad.value("p_clipped", false);
-    const std::string ad_text = !adp ? "–" : clipped && *adp <= 0.001 ? "< 0.001" : clipped ? "> " + sig(*adp) : sig(*adp, 2);
+    const std::string ad_text = !adp                       ? "–"
+                                : clipped && *adp <= 0.001 ? "< 0.001"
+                                : clipped                  ? "> " + sig(*adp)
+                                                           : sig(*adp, 2);
     const auto ksp = any_number(need(s, "ks", file), {"p"});
-    return std::vector<std::string>{(need(s, "differs", file).get<bool>() ? "!differs!" : "") + html_escape(label_of(n)),
-                                    html_escape(means(n)), fixed(ks_d(n), 3), ksp ? sig(*ksp, 2) : "–", ad_text,
-                                    html_escape(s.value("verdict", std::string()))};
+    return std::vector<std::string>{
+        (need(s, "differs", file).get<bool>() ? "!differs!" : "") + html_escape(label_of(n)),
+        html_escape(means(n)),
+        fixed(ks_d(n), 3),
+        ksp ? sig(*ksp, 2) : "–",
+        ad_text,
+        html_escape(s.value("verdict", std::string()))};
   };
   const std::vector<std::string> columns = {"statistic", "mean A → B", "KS D", "KS p", "AD p", "verdict"};
   if (!targets.empty()) {
@@ -530,10 +540,11 @@ void read_compare(const fs::path& dir, Stage& st) {
       as_built = as_built || (by_name.count(n + "_filtered") || n == "faces" || n == "vertices" || n == "edges" ||
                               n == "face_angle_deg" || n == "dihedral_angle_deg" || n == "mean_face_area_m2");
     if (as_built && !targets.empty())
-      st.body += "<p class=\"note\">The match does not target these. The counts as built and the unfiltered "
-                 "per-face values include the faces below the small-face filter, which a generated rock has (a "
-                 "Voronoi cell and its chips leave many) and a converted scan cannot (the converter keeps no face "
-                 "below 0.5 % of the surface); their filtered counterparts are among the targeted ones above.</p>";
+      st.body +=
+          "<p class=\"note\">The match does not target these. The counts as built and the unfiltered "
+          "per-face values include the faces below the small-face filter, which a generated rock has (a "
+          "Voronoi cell and its chips leave many) and a converted scan cannot (the converter keeps no face "
+          "below 0.5 % of the surface); their filtered counterparts are among the targeted ones above.</p>";
   }
   std::vector<std::vector<std::string>> rows;
   if (j->contains("seed_table") && j->at("seed_table").is_array())
@@ -558,14 +569,24 @@ void read_compare(const fs::path& dir, Stage& st) {
                  "the scale-free ones (counts, ratios, angles) compare shape.</p>";
   }
   if (!rows.empty())
-    st.body += "<h3>The seed paper's check</h3><p class=\"meta\">Its per-face values (face area, angles) are as built, "
-               "unfiltered.</p>" +
-               report::html_table({"statistic", "A mean ± 95 %", "B mean ± 95 %", "KS D", "verdict"}, rows, 1, 4);
+    st.body +=
+        "<h3>The seed paper's check</h3><p class=\"meta\">Its per-face values (face area, angles) are as built, "
+        "unfiltered.</p>" +
+        report::html_table({"statistic", "A mean ± 95 %", "B mean ± 95 %", "KS D", "verdict"}, rows, 1, 4);
   if (j->contains("notes") && j->at("notes").is_array())
     for (const json& n : j->at("notes")) st.body += "<p class=\"note\">" + html_escape(n.is_string() ? n.get<std::string>() : n.dump()) + "</p>";
 }
 
 // ---- hummel ------------------------------------------------------------------------------------
+
+// A stage's file that must hold a JSON object: nullopt when absent; present, the stage ran.
+std::optional<json> load_stage_object(const fs::path& dir, const std::string& rel, Stage& st) {
+  auto j = load_json(dir, rel);
+  if (!j) return j;
+  if (!j->is_object()) throw CliError((dir / rel).string() + ": expected a JSON object");
+  st.ran = true;
+  return j;
+}
 
 // Scalars of an object (and of its objects, one level down), as "key" / "object.key" rows.
 void scalar_rows(const json& j, const std::string& prefix, int depth, std::vector<std::vector<std::string>>& rows) {
@@ -585,10 +606,8 @@ void scalar_rows(const json& j, const std::string& prefix, int depth, std::vecto
 
 void read_hummel(const fs::path& dir, Stage& st) {
   const std::string rel = "hummel/summary.json", file = (dir / rel).string();
-  const auto j = load_json(dir, rel);
+  const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
-  st.ran = true;
   // One result per peak force ("series": [{peak_force_target_N, peak_force_N, breaks, ...}]), or one
   // result at the top level.
   std::vector<const json*> results;
@@ -646,10 +665,8 @@ std::string number_or_text(const json& v, int digits = 4) {
 
 void read_calibrate(const fs::path& dir, Stage& st) {
   const std::string rel = "calibrate/calibration.json", file = (dir / rel).string();
-  const auto j = load_json(dir, rel);
+  const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
-  st.ran = true;
   const json& best = need(*j, "best", file);
   if (!best.is_object()) throw CliError(file + ": 'best' is not an object of parameters");
   std::vector<std::vector<std::string>> rows;
@@ -658,9 +675,10 @@ void read_calibrate(const fs::path& dir, Stage& st) {
     if (!p.is_object()) throw CliError(file + ": best." + name + " is not an object {value, lo95, hi95, determined}");
     const bool det = p.value("determined", false);
     determined += det;
-    rows.push_back({html_escape(name), html_escape(number_or_text(need(p, "value", file))),
-                    html_escape(number_or_text(p.value("lo95", json())) + " – " + number_or_text(p.value("hi95", json()))),
-                    det ? "yes" : "<span class=\"missing\">no</span>"});
+    rows.push_back(
+        {html_escape(name), html_escape(number_or_text(need(p, "value", file))),
+         html_escape(number_or_text(p.value("lo95", json())) + " – " + number_or_text(p.value("hi95", json()))),
+         det ? "yes" : "<span class=\"missing\">no</span>"});
   }
   const auto chi2 = any_number(*j, {"chi2_per_dof"});
   st.headline = std::to_string(best.size()) + " parameters, " + std::to_string(determined) + " determined" +
@@ -669,24 +687,23 @@ void read_calibrate(const fs::path& dir, Stage& st) {
                            {"determined (95 % interval inside the search range)", std::to_string(determined)},
                            {"χ² per degree of freedom", chi2 ? sig(*chi2, 4) : "–"}});
   if (!rows.empty())
-    st.body += "<h3>Best fit</h3>" +
-               report::html_table({"parameter", "value", "95 % interval", "determined"}, rows, 1, 3);
+    st.body +=
+        "<h3>Best fit</h3>" + report::html_table({"parameter", "value", "95 % interval", "determined"}, rows, 1, 3);
 }
 
 void read_diagnose(const fs::path& dir, Stage& st) {
   const std::string rel = "diagnose/diagnosis.json", file = (dir / rel).string();
-  const auto j = load_json(dir, rel);
+  const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  if (!j->is_object()) throw CliError(file + ": expected a JSON object");
-  st.ran = true;
   const std::string verdict = number_or_text(need(*j, "verdict", file));
   const std::string mechanism = j->contains("mechanism") ? number_or_text(j->at("mechanism")) : "–";
   const auto before = any_number(*j, {"misfit_before"}), after = any_number(*j, {"misfit_after"});
   st.headline = html_escape("verdict: " + verdict + (mechanism != "–" ? " (" + mechanism + ")" : "") +
                             (before && after ? "; misfit " + sig(*before, 3) + " → " + sig(*after, 3) : ""));
-  st.body = figures_table({{"verdict", "<b>" + html_escape(verdict) + "</b>"},
-                           {"mechanism", html_escape(mechanism)},
-                           {"misfit before → after", (before ? sig(*before, 4) : "–") + " → " + (after ? sig(*after, 4) : "–")}});
+  st.body = figures_table(
+      {{"verdict", "<b>" + html_escape(verdict) + "</b>"},
+       {"mechanism", html_escape(mechanism)},
+       {"misfit before → after", (before ? sig(*before, 4) : "–") + " → " + (after ? sig(*after, 4) : "–")}});
   if (j->contains("report") && j->at("report").is_string()) {
     const std::string r = j->at("report").get<std::string>();
     if (r.empty() || fs::path(r).is_absolute() || r.find("..") != std::string::npos)
@@ -738,8 +755,10 @@ int run(Args& args) {
       make_stage("generate", "3. A matched generated set (ballast generate --match)", "generated/rocks.shapes.json", {"convert"}),
       make_stage("compare", "4. Generated vs converted (ballast compare)", "compare/compare.json", {"convert", "generate"}),
       make_stage("hummel", "5. Hummel test on the generated set (ballast hummel)", "hummel/summary.json", {"generate"}),
-      make_stage("calibrate", "6. Calibration on the bundled recordings (ballast calibrate)", "calibrate/calibration.json", {}),
-      make_stage("diagnose", "7. Diagnosis of the calibration (ballast diagnose)", "diagnose/diagnosis.json", {"calibrate"}),
+      make_stage("calibrate", "6. Calibration on the bundled recordings (ballast calibrate)",
+                 "calibrate/calibration.json", {}),
+      make_stage("diagnose", "7. Diagnosis of the calibration (ballast diagnose)", "diagnose/diagnosis.json",
+                 {"calibrate"}),
   };
   void (*const readers[])(const fs::path&, Stage&) = {read_convert, read_stats,     read_generate, read_compare,
                                                       read_hummel,  read_calibrate, read_diagnose};
@@ -756,7 +775,8 @@ int run(Args& args) {
   stages[2].links = {{"generated/rocks.shapes.json", "rocks.shapes.json (provenance: generator, match)"}};
   stages[3].links = {{"compare/report.html", "report.html"}, {"compare/compare.json", "compare.json"}};
   stages[4].links = {{"hummel/report.html", "report.html"}, {"hummel/summary.json", "summary.json"}};
-  stages[5].links.insert(stages[5].links.begin(), {{"calibrate/report.html", "report.html"}, {"calibrate/calibration.json", "calibration.json"}});
+  stages[5].links.insert(stages[5].links.begin(), {{"calibrate/report.html", "report.html"},
+                                                   {"calibrate/calibration.json", "calibration.json"}});
   stages[6].links.insert(stages[6].links.begin(), {"diagnose/diagnosis.json", "diagnosis.json"});
   size_t ran = 0;
   for (auto& s : stages) {
@@ -804,8 +824,8 @@ int run(Args& args) {
       body += "<p class=\"warn\"><b>not run</b>: " + html_escape(s.primary) + " is absent in this folder.";
       if (s.key == "hummel") body += " (The Hummel command may not be in this build yet: <code>ballast hummel --help</code>.)";
       if (s.key == "calibrate" || s.key == "diagnose")
-        body += " (The main job runs <code>ballast " + s.key + "</code> when this build has it: <code>ballast " + s.key +
-                " --help</code>.)";
+        body += " (The main job runs <code>ballast " + s.key + "</code> when this build has it: <code>ballast " +
+                s.key + " --help</code>.)";
       body += "</p></div>\n";
       continue;
     }

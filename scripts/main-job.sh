@@ -8,11 +8,12 @@
 #   hummel    a Hummel test filled with the generated rocks (when this build has `ballast hummel`)
 #   calibrate k_v and the rock friction fitted to the bundled demonstration recordings (recordings/,
 #             made by `ballast make-recording` with a hidden answer key: a demonstration, not a proof)
+#   diagnose  (to come: issue 16's `ballast diagnose`; skipped until then)
 #   index     one page, out/index.html, linking every stage's report with its key figures
 # Results go to out/ in the repository's top folder (override with BALLAST_OUT). Each stage prints one
 # line; its whole console output is in out/logs/<stage>.log. The first failure stops the job with a
 # message naming the stage and its log. Knobs: BALLAST_MATCH_EVALUATIONS (the match search's budget,
-# default 120: about 20 s on one core), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`),
+# default 120: about 30 s on the shared 2-core VM), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`),
 # BALLAST_CALIBRATE=0 (skip the calibration stage).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -34,8 +35,8 @@ ballast="$root/build/bin/ballast"
 
 # This job's own outputs only: stale results of an earlier run must not reach the index.
 mkdir -p "$out"
-rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/calibrate" "$out/logs" \
-       "$out/index.html" "$out/times.txt"
+rm -rf "$out/convert" "$out/stats" "$out/generated" "$out/compare" "$out/hummel" "$out/calibrate" "$out/diagnose" \
+       "$out/logs" "$out/index.html" "$out/times.txt"
 mkdir -p "$out/logs"
 
 # stage NAME SUMMARY-PATTERN COMMAND...: runs COMMAND with its output in logs/NAME.log, prints one line
@@ -64,7 +65,7 @@ stage convert '^converted ' "$ballast" convert scans --html --out "$out/convert"
 stage stats '^ *wrote ' "$ballast" stats "$out/convert/shapes.shapes.json" --out "$out/stats"
 stage generate '^wrote ' "$ballast" generate --count 200 --grading 22/32 --form equant --seed 1 \
   --match "$out/convert/shapes.shapes.json" --match-evaluations "$match_evaluations" --out "$out/generated"
-stage compare 'statistics? differ|no statistic' "$ballast" compare "$out/convert/shapes.shapes.json" \
+stage compare "match targets|statistics? differ|no statistic" "$ballast" compare "$out/convert/shapes.shapes.json" \
   "$out/generated/rocks.shapes.json" --label-a "converted scans" --label-b "generated (matched)" --out "$out/compare"
 if "$ballast" hummel --help >/dev/null 2>&1; then
   # shellcheck disable=SC2086  # BALLAST_HUMMEL_ARGS is a list of options
@@ -72,9 +73,13 @@ if "$ballast" hummel --help >/dev/null 2>&1; then
 else
   printf '%-9s %6s    %s\n' hummel - "ballast hummel is not available in this build yet: stage skipped (the index shows it as not run)"
 fi
+# Calibration on the bundled recordings (recordings/README.md), then diagnosis (issue 16, to come).
 if [ "${BALLAST_CALIBRATE:-1}" != 0 ]; then
   stage calibrate '^misfit at the best fit' "$ballast" calibrate --config "$root/recordings/calib.toml" --out "$out/calibrate" --quiet
+else
+  printf '%-9s %6s    %s\n' calibrate - "BALLAST_CALIBRATE=0: stage skipped (the index shows it as not run)"
 fi
+printf '%-9s %6s    %s\n' diagnose - "ballast diagnose is not built yet (issue 16): stage skipped (the index shows it as not run)"
 printf '%s\n' "${times[@]}" >"$out/times.txt"
 stage index '^wrote ' "$ballast" report-index "$out" --times "$out/times.txt"
 

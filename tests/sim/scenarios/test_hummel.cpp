@@ -10,6 +10,7 @@
 #include "ballast/shape/io/shape_set.h"
 #include "ballast/shape/report/plot.h"
 #include "ballast/sim/scenarios/hummel.h"
+#include "hummel_fixtures.h"
 #include "test_resources.h"
 
 using namespace ballast;
@@ -18,24 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The small device of the command-line tests: a 60 mm sample of 60 rocks, loaded to 10 kN.
-HummelSettings small() {
-  HummelSettings s;
-  s.sample_height_m = 0.06;
-  s.tube_height_m = 0.4;
-  s.fill_height_m = 0.15;
-  s.peak_forces_N = {10e3};
-  return s;
-}
-
-std::vector<ConvexPolyhedron> rocks(std::uint64_t seed) {
-  generate::GeneratorSettings g;
-  g.count = 60;
-  g.seed = seed;
-  std::vector<ConvexPolyhedron> out;
-  for (auto& r : generate::generate_rocks(g)) out.push_back(std::move(r.shape));
-  return out;
-}
+HummelSettings small() { return fixtures::small_hummel(); }
+std::vector<ConvexPolyhedron> rocks(std::uint64_t seed) { return fixtures::generated_rocks(seed); }
 
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
   std::ifstream in(p);

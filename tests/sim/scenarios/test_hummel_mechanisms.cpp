@@ -6,32 +6,20 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "ballast/shape/generate/generator.h"
 #include "ballast/sim/calibrate/features.h"
 #include "ballast/sim/scenarios/hummel.h"
+#include "hummel_fixtures.h"
 
 using namespace ballast;
 using namespace ballast::sim;
 
 namespace {
 
-HummelSettings small() {
-  HummelSettings s;
-  s.sample_height_m = 0.06;
-  s.tube_height_m = 0.4;
-  s.fill_height_m = 0.15;
-  s.peak_forces_N = {10e3};
-  return s;
-}
+HummelSettings small() { return fixtures::small_hummel(); }
 
 const HummelPack& pack() {
   static const HummelPack p = [] {
-    generate::GeneratorSettings g;
-    g.count = 60;
-    g.seed = 4;
-    std::vector<ConvexPolyhedron> rocks;
-    for (auto& r : generate::generate_rocks(g)) rocks.push_back(std::move(r.shape));
-    return fill_hummel(rocks, small());
+    return fill_hummel(fixtures::generated_rocks(4), small());
   }();
   return p;
 }

@@ -17,6 +17,7 @@ extern const Command kHummel;
 extern const Command kReportIndex;
 extern const Command kConfigKeys;
 extern const Command kCalibrate;
+extern const Command kDiagnose;
 extern const Command kMakeRecording;
 // (add new commands here, one line each, and to kCommands in main.cpp)
 

@@ -15,7 +15,7 @@ namespace {
 
 using ballast::cli::Command;
 
-const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kMakeRecording, &ballast::cli::kCalibrate, &ballast::cli::kReportIndex, &ballast::cli::kConfigKeys};
+const Command* const kCommands[] = {&ballast::cli::kInfo, &ballast::cli::kExport, &ballast::cli::kMakeScans, &ballast::cli::kConvert, &ballast::cli::kGenerate, &ballast::cli::kStats, &ballast::cli::kCompare, &ballast::cli::kSimulate, &ballast::cli::kCrushTest, &ballast::cli::kHummel, &ballast::cli::kMakeRecording, &ballast::cli::kCalibrate, &ballast::cli::kDiagnose, &ballast::cli::kReportIndex, &ballast::cli::kConfigKeys};
 
 void print_overview(std::ostream& os) {
   os << "ballast " << BALLAST_VERSION

@@ -473,6 +473,10 @@ CampaignResult Campaign::run() {
     out.sensor_sd.push_back(std::sqrt(sensor_(f, f)));
     out.surrogate_sd.push_back(loo_.size() ? loo_[f] : 0.0);
   }
+  {
+    const Eigen::MatrixXd sig = sigma(false);
+    out.noise_covariance.assign(sig.data(), sig.data() + sig.size());  // symmetric: the order does not matter
+  }
   out.shrinkage = shrinkage_;
   out.scatter_packs = scatter_packs_;
   // A thousand posterior draws for the pair plots, and the boxes.

@@ -66,6 +66,7 @@ struct CampaignResult {
   std::vector<double> recording_features;   // y_rec, all recordings
   std::vector<double> scatter_sd;           // sqrt(diag C)
   std::vector<double> sensor_sd, surrogate_sd;
+  std::vector<double> noise_covariance;     // Σ of a real run's seed mean (row-major, no surrogate term)
   double shrinkage = 0.0;
   int scatter_packs = 0;
   nlohmann::json misfit;                    // by phase and in total at the best fit: chi2, dof, p-value

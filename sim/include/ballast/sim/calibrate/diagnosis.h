@@ -1,0 +1,80 @@
+// Mismatch diagnosis (docs/diagnose.md): after the baseline calibration, where does the model miss
+// the recordings, which left-out mechanism would explain it, and does turning it on and refitting
+// improve the fit by more than the noise allows by chance?
+//
+//   locate    the baseline's misfit by phase and per feature, against the noise
+//   screen    each candidate mechanism switched on at a moderate setting at the baseline's best fit,
+//             on the campaign's packing seeds (common random numbers): the change of the features Δ
+//             and the largest drop of χ² a step along it could give (the residual projected on Δ in
+//             the noise's metric, the step kept on the side the mechanism can take)
+//   refit     the candidates whose screening drop passes the threshold (at most `refits`), each
+//             calibrated with its parameter free beside the base parameters
+//   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (the 5 % point of
+//             the 50:50 mixture of χ²₀ and χ²₁: the null puts the extra parameter on its bound,
+//             mechanism off) is the answer, the largest drop first; none, and the baseline fits
+//             (p ≥ 0.05): "none"; none, and it does not: "unexplained", with the phases that miss
+#pragma once
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ballast/sim/calibrate/campaign.h"
+
+namespace ballast::sim {
+
+struct Candidate {
+  std::string name;     // "frame_compliance"
+  std::string physics;  // what it is, in a sentence
+  std::map<std::string, std::string> choices;  // mechanism choices it needs: {"normal_law", "elastoplastic"}
+  FreeParameter parameter;                    // its parameter, free in the refit
+  double screen_value = 0.0;                  // the moderate setting the screening runs
+};
+
+// The catalogue for the Hummel test: frame compliance, wall friction, Weibull strength scatter, a
+// strength size effect, elasto-plastic contacts, rolling resistance.
+std::vector<Candidate> hummel_candidates();
+
+// A problem with the candidate switched on (its choices made) and its parameter free.
+CalibrationProblem with_candidate(const CalibrationProblem& base, const Candidate& c);
+
+struct ScreenResult {
+  std::string name;
+  bool ok = false;
+  std::string error;
+  double chi2_drop = 0.0;  // the largest drop a step along Δ could give (linear)
+  double step = 0.0;       // that step, in units of the screening setting's change
+  std::vector<double> delta;  // Δ per feature
+};
+
+struct DiagnosisSettings {
+  int refits = 2;                     // candidates refitted at most
+  double screen_threshold = 2.71;     // a candidate is refitted when its screening drop exceeds this
+  double significance_drop = 2.71;    // the refit's χ² drop that names a mechanism
+};
+
+struct Diagnosis {
+  CampaignResult baseline;
+  std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
+  std::vector<std::pair<std::string, CampaignResult>> refits;  // refitted candidates
+  std::string verdict;       // "mechanism", "none" or "unexplained"
+  std::string mechanism;     // the named candidate (verdict "mechanism")
+  nlohmann::json located;    // phases and features whose misfit is significant at the baseline
+  double misfit_before = 0.0, misfit_after = 0.0;  // χ²/dof at the baseline's and the answer's best fit
+  std::vector<std::string> notes;
+};
+
+// The misfit by phase and feature of a campaign, flagged where it is significant (p < 0.05 for a
+// phase, |z| > 2.5 for a feature).
+nlohmann::json locate(const CalibrationProblem& p, const CampaignResult& r);
+
+// The runner of one stage's tasks for problem `p` ("baseline", "screen_<name>", "refit_<name>"): the
+// caller gives each its own journal; every stage loads the baseline's packs (common random numbers).
+using RunnerFactory = std::function<TaskRunner(const std::string& label, const CalibrationProblem& p)>;
+
+Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
+                   const RunnerFactory& runners, const std::function<void(const std::string&)>& log = {});
+
+nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base);
+
+}  // namespace ballast::sim

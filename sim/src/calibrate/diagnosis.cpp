@@ -1,0 +1,198 @@
+#include "ballast/sim/calibrate/diagnosis.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "ballast/sim/sim_error.h"
+
+namespace ballast::sim {
+
+std::vector<Candidate> hummel_candidates() {
+  // Each: the mechanism's switch, its parameter's range and scale, and a moderate setting to screen.
+  return {
+      {"frame_compliance", "the press frame and platens deform in series with the sample (crosshead = plate + F / k)",
+       {}, {"frame_stiffness_N_m", 2e6, 2e9, true}, 2e7},
+      {"wall_friction", "rock-steel friction of the tube and plate distinct from rock-rock friction",
+       {}, {"rock_steel_friction_deg", 2.0, 45.0, false}, 10.0},
+      {"weibull_strength", "rock strengths scattered by a Weibull law around f0 / r_eq",
+       {{"crush_criterion", "weibull"}}, {"weibull_m", 1.5, 30.0, true}, 3.0},
+      {"size_effect", "strength scales as f0 / r_eq^alpha (the seed's law is alpha = 1)",
+       {{"crush_criterion", "size-effect"}}, {"size_effect_alpha", 0.0, 2.5, false}, 1.6},
+      {"contact_plasticity", "elasto-plastic normal contacts: unloading stiffer than loading, plastic overlap kept",
+       {{"normal_law", "elastoplastic"}}, {"unloading_stiffness_ratio", 1.0, 20.0, true}, 4.0},
+      {"rolling_resistance", "a rolling torque capped at mu_r r F_n at every contact",
+       {{"rolling_law", "elastic-plastic"}}, {"rolling_friction", 0.005, 0.5, true}, 0.1},
+  };
+}
+
+CalibrationProblem with_candidate(const CalibrationProblem& base, const Candidate& c) {
+  CalibrationProblem p = base;
+  MechanismSettings& m = p.settings.mechanisms;
+  for (const auto& [k, v] : c.choices) {
+    if (k == "normal_law") m.normal_law = v;
+    else if (k == "rolling_law") m.rolling_law = v;
+    else if (k == "crush_criterion") m.crush_criterion = v;
+    else throw InputError("candidate " + c.name + ": unknown mechanism choice " + k);
+  }
+  for (const auto& q : base.parameters)
+    if (q.key == c.parameter.key) throw InputError("candidate " + c.name + ": its parameter " + q.key + " is already free");
+  p.parameters.push_back(c.parameter);
+  return p;
+}
+
+nlohmann::json locate(const CalibrationProblem& p, const CampaignResult& r) {
+  nlohmann::json out;
+  const auto features = p.features();
+  if (r.misfit.contains("by_phase"))
+    for (const auto& [phase, m] : r.misfit["by_phase"].items())
+      out["phases"].push_back({{"phase", phase},
+                               {"chi2", m["chi2"]},
+                               {"dof", m["dof"]},
+                               {"p_value", m["p_value"]},
+                               {"significant", m["p_value"].get<double>() < 0.05}});
+  const auto& bp = r.points[r.best_point];
+  const size_t n = features.size();
+  for (size_t f = 0; f < n && bp.ok; ++f) {
+    const double sd = std::sqrt(r.noise_covariance[f * n + f]);
+    const double z = (r.recording_features[f] - bp.mean_features[f]) / sd;
+    out["features"].push_back({{"name", features[f].name}, {"phase", features[f].phase}, {"z", z}, {"significant", std::abs(z) > 2.5}});
+  }
+  return out;
+}
+
+namespace {
+
+// The screening of one candidate: Δ = its features' seed mean minus the baseline's at the baseline's
+// best fit; the drop of χ² along r - a Δ for the best a in [0, 3] (a = 1 is the screening setting).
+ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, const Candidate& c, const TaskRunner& runner) {
+  ScreenResult s;
+  s.name = c.name;
+  const CalibrationProblem p = with_candidate(base, c);
+  const PointRecord& bp = b.points[b.best_point];
+  std::vector<double> values = bp.values;
+  values.push_back(c.screen_value);
+  std::vector<EvaluationTask> tasks;
+  for (auto seed : base.seeds) tasks.push_back({values, seed, false});
+  std::vector<EvaluationResult> res;
+  runner(tasks, res, [](size_t) {});
+  const size_t n = b.recording_features.size();
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n)), r(n);
+  for (const auto& x : res) {
+    if (!x.ok) {
+      s.error = x.error;
+      return s;
+    }
+    for (size_t f = 0; f < n; ++f) d[f] += x.features[f] / double(res.size());
+  }
+  for (size_t f = 0; f < n; ++f) d[f] -= bp.mean_features[f], r[f] = b.recording_features[f] - bp.mean_features[f];
+  const Eigen::Map<const Eigen::MatrixXd> sigma(b.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  const Eigen::VectorXd wd = llt.solve(d);
+  const double dd = d.dot(wd), dr = r.dot(wd);
+  const double chi0 = r.dot(llt.solve(r));
+  double a = dd > 0 ? std::clamp(dr / dd, 0.0, 3.0) : 0.0;
+  const Eigen::VectorXd ra = r - a * d;
+  s.step = a;
+  s.chi2_drop = chi0 - ra.dot(llt.solve(ra));
+  s.delta.assign(d.data(), d.data() + n);
+  s.ok = true;
+  return s;
+}
+
+double chi2_of(const CampaignResult& r) {
+  return r.misfit.contains("total") ? r.misfit["total"]["chi2"].get<double>() : std::nan("");
+}
+double chi2_per_dof_of(const CampaignResult& r) {
+  return r.misfit.contains("total") ? r.misfit["total"]["chi2_per_dof"].get<double>() : std::nan("");
+}
+
+}  // namespace
+
+Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
+                   const RunnerFactory& runners, const std::function<void(const std::string&)>& log) {
+  auto say = [&](const std::string& m) {
+    if (log) log(m);
+  };
+  Diagnosis d;
+  say("baseline calibration");
+  d.baseline = run_campaign(base, runners("baseline", base));
+  d.misfit_before = chi2_per_dof_of(d.baseline);
+  d.located = locate(base, d.baseline);
+  const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
+
+  std::vector<size_t> order;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    say("screening " + candidates[i].name);
+    const CalibrationProblem p = with_candidate(base, candidates[i]);
+    d.screening.push_back(screen(base, d.baseline, candidates[i], runners("screen_" + candidates[i].name, p)));
+    if (d.screening.back().ok && d.screening.back().chi2_drop > s.screen_threshold) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d.screening[a].chi2_drop > d.screening[b].chi2_drop; });
+  if (order.size() > static_cast<size_t>(s.refits)) order.resize(static_cast<size_t>(s.refits));
+
+  const double chi_base = chi2_of(d.baseline);
+  double best_drop = 0.0;
+  const CampaignResult* best = nullptr;
+  for (size_t i : order) {
+    say("refit with " + candidates[i].name);
+    const CalibrationProblem p = with_candidate(base, candidates[i]);
+    d.refits.emplace_back(candidates[i].name, run_campaign(p, runners("refit_" + candidates[i].name, p)));
+    const double drop = chi_base - chi2_of(d.refits.back().second);
+    if (drop > s.significance_drop && drop > best_drop) {
+      best_drop = drop;
+      d.mechanism = candidates[i].name;
+    }
+  }
+  for (const auto& [name, r] : d.refits)
+    if (name == d.mechanism) best = &r;
+  if (best) {
+    d.verdict = "mechanism";
+    d.misfit_after = chi2_per_dof_of(*best);
+    const double p_after = best->misfit["total"]["p_value"].get<double>();
+    if (p_after < 0.05) d.notes.push_back(d.mechanism + " explains part of the misfit; a significant misfit remains (p = " + std::to_string(p_after) + ")");
+  } else if (base_p >= 0.05) {
+    d.verdict = "none";
+    d.misfit_after = d.misfit_before;
+  } else {
+    d.verdict = "unexplained";
+    d.misfit_after = d.misfit_before;
+  }
+  return d;
+}
+
+nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
+  nlohmann::json j;
+  j["verdict"] = d.verdict;
+  j["mechanism"] = d.mechanism.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.mechanism);
+  j["misfit_before"] = d.misfit_before;
+  j["misfit_after"] = d.misfit_after;
+  j["located"] = d.located;
+  j["notes"] = d.notes;
+  const auto cands = hummel_candidates();
+  for (const auto& s : d.screening) {
+    nlohmann::json e = {{"candidate", s.name}, {"ok", s.ok}, {"chi2_drop_linear", s.chi2_drop}, {"step", s.step}};
+    if (!s.ok) e["error"] = s.error;
+    for (const auto& c : cands)
+      if (c.name == s.name) e["physics"] = c.physics, e["parameter"] = c.parameter.key, e["screen_value"] = c.screen_value;
+    j["screening"].push_back(e);
+  }
+  for (const auto& [name, r] : d.refits) {
+    nlohmann::json e = {{"candidate", name}, {"misfit", r.misfit}};
+    for (const auto& p : r.parameters) e["parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}, {"determined", p.determined}});
+    e["chi2_drop"] = d.baseline.misfit["total"]["chi2"].get<double>() - r.misfit["total"]["chi2"].get<double>();
+    j["refits"].push_back(e);
+    if (name == d.mechanism) j["answer"] = e;
+  }
+  j["rule"] =
+      "screen every candidate at the baseline's best fit (common seeds); refit those whose linear chi2 drop exceeds "
+      "2.71; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
+      "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
+      "'none' when the baseline fits (p >= 0.05), else 'unexplained'";
+  j["baseline_parameters"] = nlohmann::json::array();
+  for (const auto& p : d.baseline.parameters) j["baseline_parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}});
+  j["fingerprint"] = base.fingerprint();
+  return j;
+}
+
+}  // namespace ballast::sim

@@ -1,0 +1,153 @@
+// `ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR]`: locate where the
+// calibrated model misses the recordings, screen the catalogue of left-out mechanisms, refit the
+// promising ones and name the answer (sim/include/ballast/sim/calibrate/diagnosis.h; docs/diagnose.md).
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "../commands.h"
+#include "ballast/campaign/journal.h"
+#include "ballast/campaign/packs.h"
+#include "ballast/campaign/runners.h"
+#include "ballast/output/calibration_output.h"
+#include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/report/html.h"
+#include "ballast/sim/calibrate/diagnosis.h"
+
+namespace fs = std::filesystem;
+
+namespace ballast::cli {
+namespace {
+
+std::string num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "-";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+void write_report(const std::string& dir, const nlohmann::json& j) {
+  std::ostringstream body;
+  body << "<h1>Diagnosis</h1>\n<p><b>Verdict: " << report::html_escape(j["verdict"].get<std::string>());
+  if (!j["mechanism"].is_null()) body << " &mdash; " << report::html_escape(j["mechanism"].get<std::string>());
+  body << "</b>. Misfit (&chi;&sup2;/dof) at the baseline's best fit " << num(j["misfit_before"].get<double>())
+       << ", after " << num(j["misfit_after"].get<double>()) << ".</p>\n<p>" << report::html_escape(j["rule"].get<std::string>())
+       << "</p>\n";
+  for (const auto& n : j["notes"]) body << "<p class=\"warn\">" << report::html_escape(n.get<std::string>()) << "</p>\n";
+  std::vector<std::vector<std::string>> rows;
+  if (j["located"].contains("phases"))
+    for (const auto& p : j["located"]["phases"])
+      rows.push_back({report::html_escape(p["phase"].get<std::string>()), num(p["chi2"].get<double>()), std::to_string(p["dof"].get<int>()),
+                      num(p["p_value"].get<double>(), 2), p["significant"].get<bool>() ? "<b>yes</b>" : "no"});
+  body << "<h2>Where the baseline misses (by phase)</h2>\n" << report::html_table({"phase", "chi2", "dof", "p", "significant"}, rows);
+  rows.clear();
+  for (const auto& s : j["screening"])
+    rows.push_back({report::html_escape(s["candidate"].get<std::string>()), report::html_escape(s.value("physics", "")),
+                    report::html_escape(s.value("parameter", "")), s["ok"].get<bool>() ? num(s["chi2_drop_linear"].get<double>()) : "failed",
+                    num(s["step"].get<double>())});
+  body << "<h2>Screening at the baseline's best fit</h2>\n"
+       << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step"}, rows, 3);
+  rows.clear();
+  if (j.contains("refits"))
+    for (const auto& r : j["refits"]) {
+      std::string pars;
+      for (const auto& p : r["parameters"]) pars += p["key"].get<std::string>() + " " + num(p["best"].get<double>()) + " [" + num(p["lo95"].get<double>()) + ", " + num(p["hi95"].get<double>()) + "]; ";
+      const std::string name = r["candidate"].get<std::string>();
+      rows.push_back({"<a href=\"refit_" + report::html_escape(name) + "/report.html\">" + report::html_escape(name) + "</a>",
+                      num(r["misfit"]["total"]["chi2_per_dof"].get<double>()), num(r["chi2_drop"].get<double>()), report::html_escape(pars)});
+    }
+  body << "<h2>Refits</h2>\n" << report::html_table({"candidate", "chi2/dof", "chi2 drop", "parameters (best [95 %])"}, rows, 1, 3);
+  body << "<p>Baseline calibration: <a href=\"baseline/report.html\">baseline/report.html</a>; every number: "
+          "<a href=\"diagnosis.json\">diagnosis.json</a>.</p>\n";
+  const std::string page = report::html_page("Diagnosis", body.str());
+  io::write_file_atomically(dir + "/report.html", [&](std::ostream& o) { o << page; });
+}
+
+int run(Args& args) {
+  const auto config = args.value("config");
+  const auto out = args.value("out");
+  const auto from = args.value("from");
+  const long threads_opt = args.integer("threads", 0);
+  const long refits = args.integer("refits", 2);
+  args.finish();
+  if (!config) throw CliError("--config calib.toml is required (docs/calibrate.md)");
+  if (!out) throw CliError("--out DIR is required");
+  if (threads_opt < 0 || threads_opt > 4096) throw CliError("--threads: expected 0 (every core) to 4096");
+  if (refits < 0 || refits > 20) throw CliError("--refits: expected 0 to 20 candidates");
+  require_output_dir(*out);
+  if (from && !fs::is_regular_file(*from + "/journal.jsonl"))
+    throw CliError("--from " + *from + ": no journal.jsonl there (expected the --out folder of a calibrate run)");
+  const sim::CalibrationProblem base = sim::read_calibration(*config, args.positionals());
+  const std::string dir = *out;
+  fs::create_directories(dir + "/baseline");
+  if (from) {
+    // The calibration's runs are the baseline's: its journal is replayed, not rerun.
+    const std::string target = dir + "/baseline/journal.jsonl";
+    if (!fs::exists(target)) fs::copy_file(*from + "/journal.jsonl", target);
+  }
+  const int threads = threads_opt > 0 ? static_cast<int>(threads_opt)
+                                      : base.threads > 0 ? base.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  campaign::PackStore packs(base, base.pack_cache.empty() ? dir + "/packs" : base.pack_cache);
+  std::deque<sim::CalibrationProblem> problems;
+  std::deque<std::unique_ptr<campaign::Journal>> journals;
+  const sim::RunnerFactory factory = [&](const std::string& label, const sim::CalibrationProblem& p) {
+    problems.push_back(p);
+    const sim::CalibrationProblem* q = &problems.back();
+    fs::create_directories(dir + "/" + label);
+    const std::string path = dir + "/" + label + "/journal.jsonl";
+    journals.push_back(std::make_unique<campaign::Journal>(path, q->fingerprint(), fs::exists(path)));
+    // Every stage loads the baseline's packs (common random numbers), with its own physics.
+    campaign::TaskFunction task = [q, &packs](const sim::EvaluationTask& t) { return sim::evaluate(*q, packs.get(t.seed), t); };
+    return campaign::journaled(*journals.back(), campaign::local_runner(threads, task));
+  };
+  sim::DiagnosisSettings ds;
+  ds.refits = static_cast<int>(refits);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::Diagnosis d = sim::diagnose(base, sim::hummel_candidates(), ds, factory, [&](const std::string& m) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("diagnose: %s (%.0f s)\n", m.c_str(), s);
+    std::fflush(stdout);
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json timing = {{"wall_s", wall}, {"threads", threads}};
+  output::write_calibration_outputs(dir + "/baseline", base, d.baseline, BALLAST_VERSION, timing);
+  const auto cands = sim::hummel_candidates();
+  for (const auto& [name, r] : d.refits)
+    for (const auto& c : cands)
+      if (c.name == name) output::write_calibration_outputs(dir + "/refit_" + name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
+  nlohmann::json j = sim::to_json(d, base);
+  j["report"] = "report.html";
+  j["tool"] = std::string("ballast diagnose ") + BALLAST_VERSION;
+  j["timing"] = timing;
+  write_report(dir, j);
+  io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
+  for (const auto& s : d.screening)
+    std::printf("screen %-20s chi2 drop %s%s\n", s.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
+  std::printf("verdict: %s%s; misfit chi2/dof %.3g before, %.3g after\n", d.verdict.c_str(),
+              d.mechanism.empty() ? "" : (" (" + d.mechanism + ")").c_str(), d.misfit_before, d.misfit_after);
+  std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s)\n", dir.c_str(), wall);
+  return 0;
+}
+
+}  // namespace
+
+const Command kDiagnose{
+    "diagnose", "locate where the calibrated model misses, name the left-out mechanism, refit and show the fit improve",
+    "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N] [--threads N]\n"
+    "\n"
+    "Calibrates the base model (or replays the runs of --from, a calibrate --out folder), splits its misfit\n"
+    "by phase and feature against the noise, screens each candidate mechanism (frame compliance, wall\n"
+    "friction, Weibull strength scatter, a strength size effect, contact plasticity, rolling resistance)\n"
+    "at the baseline's best fit on the same packs, refits the --refits most promising (2) with their\n"
+    "parameter free, and gives the verdict: the mechanism with its interval, 'none' (the base model fits)\n"
+    "or 'unexplained' (a significant misfit that no candidate removes). docs/diagnose.md.\n"
+    "Writes DIR/diagnosis.json, DIR/report.html, DIR/baseline/ and DIR/refit_<candidate>/ (calibrate's files);\n"
+    "each stage's runs are journalled in its folder, so a rerun into DIR continues where it stopped.\n",
+    run,
+    {}};
+
+}  // namespace ballast::cli

@@ -8,13 +8,13 @@
 #   hummel    a Hummel test filled with the generated rocks (when this build has `ballast hummel`)
 #   calibrate k_v and the rock friction fitted to the bundled demonstration recordings (recordings/,
 #             made by `ballast make-recording` with a hidden answer key: a demonstration, not a proof)
-#   diagnose  (to come: issue 16's `ballast diagnose`; skipped until then)
+#   diagnose  where the calibrated model misses the recordings and which left-out mechanism explains it
 #   index     one page, out/index.html, linking every stage's report with its key figures
 # Results go to out/ in the repository's top folder (override with BALLAST_OUT). Each stage prints one
 # line; its whole console output is in out/logs/<stage>.log. The first failure stops the job with a
 # message naming the stage and its log. Knobs: BALLAST_MATCH_EVALUATIONS (the match search's budget,
 # default 120: about 30 s on the shared 2-core VM), BALLAST_HUMMEL_ARGS (extra options for `ballast hummel`),
-# BALLAST_CALIBRATE=0 (skip the calibration stage).
+# BALLAST_CALIBRATE=0 (skip the calibration and diagnosis stages).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -73,13 +73,17 @@ if "$ballast" hummel --help >/dev/null 2>&1; then
 else
   printf '%-9s %6s    %s\n' hummel - "ballast hummel is not available in this build yet: stage skipped (the index shows it as not run)"
 fi
-# Calibration on the bundled recordings (recordings/README.md), then diagnosis (issue 16, to come).
+# Calibration on the bundled recordings (recordings/README.md), then the diagnosis of what is left.
 if [ "${BALLAST_CALIBRATE:-1}" != 0 ]; then
   stage calibrate '^misfit at the best fit' "$ballast" calibrate --config "$root/recordings/calib.toml" --out "$out/calibrate" --quiet
+  # The calibration's runs are the diagnosis's baseline (replayed from its journal, not rerun).
+  stage diagnose '^verdict' "$ballast" diagnose --config "$root/recordings/calib.toml" --from "$out/calibrate" \
+    --out "$out/diagnose" --refits 1
 else
-  printf '%-9s %6s    %s\n' calibrate - "BALLAST_CALIBRATE=0: stage skipped (the index shows it as not run)"
+  for name in calibrate diagnose; do
+    printf '%-9s %6s    %s\n' "$name" - "BALLAST_CALIBRATE=0: stage skipped (the index shows it as not run)"
+  done
 fi
-printf '%-9s %6s    %s\n' diagnose - "ballast diagnose is not built yet (issue 16): stage skipped (the index shows it as not run)"
 printf '%s\n' "${times[@]}" >"$out/times.txt"
 stage index '^wrote ' "$ballast" report-index "$out" --times "$out/times.txt"
 

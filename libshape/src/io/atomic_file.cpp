@@ -7,7 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <memory>
+
+#include "ballast/shape/io/input_file.h"
 
 namespace ballast::io {
 
@@ -48,16 +49,6 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   }
 }
 
-std::string read_file(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) throw IoError("cannot open " + path + ": " + std::strerror(errno));
-  std::string bytes;
-  char buffer[1 << 16];
-  size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) bytes.append(buffer, n);
-  // fopen succeeds on a directory; the read then fails with EISDIR.
-  if (std::ferror(file.get())) throw IoError("cannot read " + path + ": " + std::strerror(errno));
-  return bytes;
-}
+std::string read_file(const std::string& path) { return read_input_file(path); }
 
 }  // namespace ballast::io

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/text_reader.h"
 
@@ -33,7 +34,7 @@ long long vertex_reference(const TextReader& in, size_t token, long long vertice
 }  // namespace
 
 ConvexPolyhedron read_obj(const std::string& path) {
-  TextReader in(path, read_file(path));
+  TextReader in(path, read_input_file(path));
   std::vector<Vec3> vertices;
   std::vector<std::vector<int>> faces;
   std::vector<int> face_lines;

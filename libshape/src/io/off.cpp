@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/text_reader.h"
 
@@ -18,11 +19,13 @@ long long count(const TextReader& in, size_t i, const char* what) {
 
 }  // namespace
 
-ConvexPolyhedron read_off(const std::string& path) {
-  TextReader in(path, read_file(path));
+PolygonMesh read_off_mesh(const std::string& path) {
+  TextReader in(path, read_input_file(path));
   if (!in.next()) in.fail("empty file, expected an OFF header or the vertex and face counts");
   size_t first = 0;
-  if (in[0] == "OFF") {
+  // COFF, NOFF and CNOFF put colours and normals after a vertex's x y z: those are skipped.
+  const bool extended = in[0] == "COFF" || in[0] == "NOFF" || in[0] == "CNOFF";
+  if (in[0] == "OFF" || extended) {
     if (in.size() == 1) in.expect_line("the vertex, face and edge counts");
     else first = 1;
   }
@@ -30,18 +33,22 @@ ConvexPolyhedron read_off(const std::string& path) {
     in.fail("expected the counts 'nvertices nfaces [nedges]', got " + std::to_string(in.size() - first) + " tokens");
   const long long nv = count(in, first, "vertex count");
   const long long nf = count(in, first + 1, "face count");
+  // The counts are untrusted: capped, and what is reserved for them is what the bytes can hold (the
+  // shortest vertex line is "0 0 0\n", the shortest face "3 0 1 2\n"); a lying count then ends in
+  // "unexpected end of file" once the lines run out.
+  const std::string where = path + ":" + std::to_string(in.line_number());
+  check_claimed_count(where, static_cast<uint64_t>(nv), "vertices", 0, 0);
+  check_claimed_count(where, static_cast<uint64_t>(nf), "faces", 0, 0);
 
-  // The counts are untrusted: a lying one must not allocate gigabytes before the truncation shows.
-  constexpr long long kMaxReserve = 1 << 16;
-  std::vector<Vec3> vertices;
-  vertices.reserve(std::min(nv, kMaxReserve));
+  PolygonMesh mesh;
+  mesh.vertices.reserve(reserve_for(static_cast<uint64_t>(nv), 6, in.remaining()));
   for (long long v = 0; v < nv; ++v) {
     in.expect_line("vertex " + std::to_string(v) + " of " + std::to_string(nv));
-    in.expect_count(0, 3, "coordinates");
-    vertices.push_back(in.point(0));
+    if (extended && in.size() > 3) in.expect_count(0, in.size(), "coordinates");
+    else in.expect_count(0, 3, "coordinates");
+    mesh.vertices.push_back(in.point(0));
   }
-  std::vector<std::vector<int>> faces;
-  faces.reserve(std::min(nf, kMaxReserve));
+  mesh.faces.reserve(reserve_for(static_cast<uint64_t>(nf), 8, in.remaining()));
   for (long long f = 0; f < nf; ++f) {
     in.expect_line("face " + std::to_string(f) + " of " + std::to_string(nf));
     const long long n = in.integer(0, "face's vertex count");
@@ -49,7 +56,7 @@ ConvexPolyhedron read_off(const std::string& path) {
     // Tokens after the n indices are an optional colour, which OFF allows and we do not need.
     if (static_cast<long long>(in.size()) - 1 < n)
       in.fail("expected " + std::to_string(n) + " vertex indices, got " + std::to_string(in.size() - 1));
-    std::vector<int>& face = faces.emplace_back();
+    std::vector<int>& face = mesh.faces.emplace_back();
     for (long long k = 1; k <= n; ++k) {
       const long long i = in.integer(k, "vertex index");
       if (i < 0 || i >= nv)
@@ -58,7 +65,12 @@ ConvexPolyhedron read_off(const std::string& path) {
     }
   }
   if (in.next()) in.fail("unexpected data after the last face, expected the end of the file (wrong counts?)");
-  return with_file_context(path, [&] { return ConvexPolyhedron::from_mesh(std::move(vertices), faces); });
+  return mesh;
+}
+
+ConvexPolyhedron read_off(const std::string& path) {
+  PolygonMesh mesh = read_off_mesh(path);
+  return with_file_context(path, [&] { return ConvexPolyhedron::from_mesh(std::move(mesh.vertices), mesh.faces); });
 }
 
 void write_off(const ConvexPolyhedron& shape, const std::string& path) {

@@ -5,6 +5,8 @@
 #include <ctime>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
+#include "ballast/shape/io/json_file.h"
 
 namespace ballast::io {
 
@@ -31,7 +33,8 @@ std::vector<Vec3> parse_vertices(const json& array, bool millimetres, const std:
     if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() || !p[2].is_number())
       fail(where, "vertex " + std::to_string(v) + " is " + p.dump() + ", expected [x, y, z] with 3 numbers");
     Vec3 x(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-    if (!x.allFinite()) fail(where, "vertex " + std::to_string(v) + " is not finite");
+    if (const std::string problem = coordinate_problem(x.x(), x.y(), x.z()); !problem.empty())
+      fail(where, "vertex " + std::to_string(v) + ": " + problem);
     // Division, not multiplication by 1e-3: x/1000 is the double nearest to the true value in metres.
     vertices.push_back(millimetres ? Vec3(x / 1000.0) : x);
   }
@@ -115,12 +118,7 @@ json make_provenance() {
 }
 
 ShapeSet read_shape_set(const std::string& path) {
-  json doc;
-  try {
-    doc = json::parse(read_file(path));
-  } catch (const json::parse_error& e) {
-    fail(path, std::string("not valid JSON: ") + e.what());
-  }
+  const json doc = read_json_file(path);
   if (!doc.is_object()) fail(path, "expected a JSON object with \"format\": \"" + std::string(kShapeSetFormat) + "\"");
   const json& format = member(doc, "format", path);
   if (format != kShapeSetFormat)

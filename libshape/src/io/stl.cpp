@@ -8,6 +8,7 @@
 #include <map>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/text_reader.h"
 
@@ -47,12 +48,10 @@ std::vector<Triangle> parse_binary(const std::string& path, const std::string& b
   for (uint32_t t = 0; t < count; ++t) {
     const char* p = bytes.data() + kPreambleBytes + size_t{t} * kTriangleBytes + 12;  // skip the normal
     for (int v = 0; v < 3; ++v)
-      for (int c = 0; c < 3; ++c) {
-        float x = std::bit_cast<float>(get_u32(p + 12 * v + 4 * c));
-        if (!std::isfinite(x))
-          throw IoError(path + ": triangle " + std::to_string(t) + " has a non-finite coordinate, expected finite numbers");
-        triangles[t][v][c] = x;
-      }
+      for (int c = 0; c < 3; ++c) triangles[t][v][c] = std::bit_cast<float>(get_u32(p + 12 * v + 4 * c));
+    for (const Vec3& x : triangles[t])
+      if (const std::string problem = coordinate_problem(x.x(), x.y(), x.z()); !problem.empty())
+        throw IoError(path + ": triangle " + std::to_string(t) + ": " + problem);
   }
   return triangles;
 }
@@ -77,7 +76,7 @@ std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
     } else if (keyword == "vertex" && in_loop) {
       if (corners == 3) in.fail("a fourth vertex in a facet, expected 'endloop' after 3");
       in.expect_count(1, 3, "coordinates");
-      triangles.back()[corners++] = in.point(1);
+      triangles.back()[corners++] = in.point(1, "triangle " + std::to_string(triangles.size() - 1) + ": ");
     } else if (keyword == "endloop" && in_loop) {
       if (corners != 3) in.fail("a facet with " + std::to_string(corners) + " vertices, expected 3");
       in_loop = false;
@@ -156,7 +155,7 @@ void write_binary(const ConvexPolyhedron& shape, const std::string& path, std::o
 }  // namespace
 
 ConvexPolyhedron read_stl(const std::string& path) {
-  std::string bytes = read_file(path);
+  std::string bytes = read_input_file(path);
   if (bytes.empty()) throw IoError(path + ": empty file, expected an ascii or binary STL");
   std::vector<Triangle> triangles;
   if (bytes.size() >= kPreambleBytes &&

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 
 namespace ballast::io {
@@ -65,8 +66,19 @@ long long TextReader::integer(size_t i, std::string_view what) const {
   return *x;
 }
 
-Vec3 TextReader::point(size_t first) const {
-  return {number(first, "x coordinate"), number(first + 1, "y coordinate"), number(first + 2, "z coordinate")};
+Vec3 TextReader::point(size_t first, std::string_view context) const {
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) {
+    const std::string_view token = tokens_.at(first + k);
+    const auto x = parse_double(token);
+    if (!x)
+      fail(std::string(context) + "expected a number for the " + "xyz"[k] + " coordinate, got '" + std::string(token) +
+           "'");
+    p[k] = *x;
+  }
+  if (const std::string problem = coordinate_problem(p.x(), p.y(), p.z()); !problem.empty())
+    fail(std::string(context) + problem);
+  return p;
 }
 
 }  // namespace ballast::io

@@ -3,13 +3,14 @@
 #include <limits>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/text_reader.h"
 
 namespace ballast::io {
 
 std::vector<YadeBody> read_yade_text(const std::string& path) {
-  TextReader in(path, read_file(path));
+  TextReader in(path, read_input_file(path));
   std::vector<YadeBody> bodies;
   while (in.next()) {
     const int header_line = in.line_number();
@@ -21,6 +22,10 @@ std::vector<YadeBody> read_yade_text(const std::string& path) {
     if (nv < 4) in.fail("polyhedron " + std::to_string(id) + " has " + std::to_string(nv) + " vertices, expected at least 4");
     if (nf < 0) in.fail("polyhedron " + std::to_string(id) + " has a negative face count");
     const std::string body = "polyhedron " + std::to_string(id);
+    // Untrusted counts: capped; vertices are read line by line until the file runs out.
+    const std::string where = path + ":" + std::to_string(header_line) + ": " + body;
+    check_claimed_count(where, static_cast<uint64_t>(nv), "vertices", 0, 0);
+    check_claimed_count(where, static_cast<uint64_t>(nf), "faces", 0, 0);
 
     std::vector<Vec3> vertices;
     for (long long v = 0; v < nv; ++v) {
@@ -38,7 +43,6 @@ std::vector<YadeBody> read_yade_text(const std::string& path) {
                   " for " + body);
       }
     }
-    std::string where = path + ":" + std::to_string(header_line) + ": " + body;
     // The hull's faces are then passed through from_mesh, as the native reader does, so that the
     // same pack read from either format is the same polyhedra bit for bit (same fitted planes).
     bodies.push_back({static_cast<int>(id), with_file_context(where, [&] {

@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
+#include "ballast/shape/io/off.h"
 #include "ballast/shape/scan/read_point_cloud.h"
 
 namespace ballast::scan {
@@ -121,7 +123,10 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
     else if (key == "element") {
       Element e;
       words >> e.name >> e.count;
-      if (!words || e.count < 0) throw error(path, "PLY header: bad element line '" + line + "'");
+      if (!words || e.count < 0) throw error(path, "PLY header: bad element line '" + line.substr(0, 80) + "'");
+      // Capped here, so that the sums and products below cannot overflow.
+      io::check_claimed_count(path, static_cast<uint64_t>(e.count), "'" + e.name + "' elements", 1,
+                              bytes.size() - body + 1);
       elements.push_back(e);
     } else if (key == "property") {
       if (elements.empty()) throw error(path, "PLY header: property before any element");
@@ -131,6 +136,8 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
       if (type == "list") {
         std::string count_type, item_type;
         words >> count_type >> item_type;
+        if (count_type.find("float") != std::string::npos || count_type == "double")
+          throw error(path, "PLY header: a list's count type is '" + count_type + "', expected an integer type");
         prop.count_size = type_size(count_type);
         prop.size = type_size(item_type);
       } else {
@@ -139,6 +146,11 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
       elements.back().properties.push_back(prop);
     }
   }
+  if (elements.size() > 1000) throw error(path, "PLY header: " + std::to_string(elements.size()) + " elements, expected at most 1000");
+  for (const auto& e : elements)
+    if (e.properties.size() > 1000)
+      throw error(path, "PLY header: element '" + e.name + "' has " + std::to_string(e.properties.size()) +
+                            " properties, expected at most 1000");
   if (format == "ascii") {
     long long records = 0;
     for (const auto& e : elements) records += e.count;
@@ -190,8 +202,9 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
         if (prop.count_size == 0) {
           at += prop.size;
         } else {
+          // A count of at most 4 bytes times an item of at most 8: no overflow.
           if (at + prop.count_size > bytes.size()) at = bytes.size() + 1;
-          else at += prop.count_size + read_count(at, prop.count_size) * prop.size;
+          else at += prop.count_size + std::min<unsigned long long>(read_count(at, prop.count_size), 1ull << 32) * prop.size;
         }
         if (at > bytes.size())
           throw error(path, "truncated binary PLY: element '" + e.name + "' record " + std::to_string(r) + " of " +
@@ -310,6 +323,34 @@ TriangleMesh read_xyz(const std::string& path, const std::string& bytes, std::ve
   return mesh;
 }
 
+// Polygons fan-triangulated. Non-finite vertices are refused by the reader, like every coordinate beyond
+// the range of io::kMaxCoordinate.
+TriangleMesh read_off_scan(const std::string& path) {
+  io::PolygonMesh off = io::read_off_mesh(path);
+  TriangleMesh mesh;
+  mesh.vertices = std::move(off.vertices);
+  for (const auto& face : off.faces)
+    for (size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
+  if (mesh.triangles.empty() && mesh.vertices.empty()) throw error(path, "no vertices and no faces: expected a mesh");
+  return mesh;
+}
+
+// Coordinates beyond io::kMaxCoordinate (in the file's units) are a corrupt or mis-scaled file: its
+// volumes and fits would overflow. Only the vertices the result uses are checked.
+void check_coordinates(const std::string& path, const TriangleMesh& mesh) {
+  auto check = [&](const Vec3& v, const std::string& what) {
+    if (!v.allFinite()) return;  // dropped or reported elsewhere
+    if (const std::string problem = io::coordinate_problem(v.x(), v.y(), v.z()); !problem.empty())
+      throw error(path, what + ": " + problem);
+  };
+  if (mesh.triangles.empty()) {
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) check(mesh.vertices[i], "point " + std::to_string(i));
+    return;
+  }
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int i : mesh.triangles[t]) check(mesh.vertices[i], "triangle " + std::to_string(t));
+}
+
 }  // namespace
 
 bool is_point_cloud_extension(const std::string& path) {
@@ -317,16 +358,22 @@ bool is_point_cloud_extension(const std::string& path) {
   return ext == "pcd" || ext == "xyz" || ext == "pts" || ext == "asc" || ext == "txt";
 }
 
-ReadResult read_scan_file(const std::string& path) {
+namespace {
+
+ReadResult read_any(const std::string& path) {
   ReadResult result;
   const std::string ext = lower_extension(path);
   result.format = ext;
-  if (std::filesystem::is_directory(path)) throw error(path, "is a directory, expected a scan file");
   if (ext == "pcd") {
     result.mesh = read_pcd(path, result.warnings);
     return result;
   }
-  std::string bytes = io::read_file(path);
+  if (ext == "off") {
+    // Our OFF reader, not assimp's: it refuses out-of-range indices and lying counts, as `info` does.
+    result.mesh = read_off_scan(path);
+    return result;
+  }
+  std::string bytes = io::read_input_file(path);
   if (bytes.empty()) throw error(path, "empty file, expected a mesh or a point cloud");
   if (ext == "xyz" || ext == "pts" || ext == "asc" || ext == "txt") {
     result.mesh = read_xyz(path, bytes, result.warnings);
@@ -392,6 +439,14 @@ ReadResult read_scan_file(const std::string& path) {
     if (mesh.vertices.empty()) throw error(path, "no triangles and no points: expected a mesh or a point cloud");
     result.warnings.push_back("no faces: treated as a point cloud of " + std::to_string(mesh.vertices.size()) + " points");
   }
+  return result;
+}
+
+}  // namespace
+
+ReadResult read_scan_file(const std::string& path) {
+  ReadResult result = read_any(path);
+  check_coordinates(path, result.mesh);
   return result;
 }
 

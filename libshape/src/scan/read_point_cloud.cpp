@@ -1,6 +1,7 @@
 // The only translation unit that includes PCL.
 #include "ballast/shape/scan/read_point_cloud.h"
 
+#include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/io/pcd_io.h>
@@ -9,13 +10,22 @@
 
 #include <filesystem>
 
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/io_error.h"
+#include "ballast/shape/scan/pcd_header.h"
 
 namespace ballast::scan {
 
+namespace {
+// PCL prints its own warnings and errors on stderr; ours are the one line per problem, so PCL is silenced
+// for the whole program (its verbosity is process-wide).
+[[maybe_unused]] const bool kPclSilenced = (pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS), true);
+}  // namespace
+
 TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings) {
-  if (!std::filesystem::is_regular_file(path)) throw io::IoError("cannot open " + path + ": no such file");
-  if (std::filesystem::file_size(path) == 0) throw io::IoError(path + ": empty file, expected a PCD point cloud");
+  // PCL trusts the header (it allocates what POINTS claims, and crashes on a header without fields):
+  // our own check of the header and the data comes first (pcd_header.h).
+  check_pcd(path, io::read_input_file(path));
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   Eigen::Vector4f origin;

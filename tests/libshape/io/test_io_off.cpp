@@ -65,7 +65,9 @@ TEST_CASE("io: malformed OFF files give path:line and what was expected", "[io]"
   CHECK_THAT(error_for("short_face.off", head + verts + "3 0 2 1\n3 0 1\n3 0 3 2\n3 1 2 3\n"),
              Contains("short_face.off:8") && Contains("expected 3 vertex indices, got 2"));
   CHECK_THAT(error_for("counts.off", "OFF\n4 x 6\n" + verts + faces), Contains("counts.off:2") && Contains("face count"));
-  CHECK_THAT(error_for("huge.off", "OFF\n999999999999 4 6\n" + verts), Contains("huge.off:6") && Contains("vertex 4 of 999999999999"));
+  CHECK_THAT(error_for("huge.off", "OFF\n99999999 4 6\n" + verts), Contains("huge.off:6") && Contains("vertex 4 of 99999999"));
+  CHECK_THAT(error_for("capped.off", "OFF\n999999999999 4 6\n" + verts),
+             Contains("capped.off:2") && Contains("999999999999 vertices") && Contains("more than"));
   CHECK_THAT(error_for("extra.off", head + verts + faces + "1 2 3\n"), Contains("extra.off:11") && Contains("end of the file"));
   // Parsed fine but not a valid convex polyhedron: the kernel's reason, prefixed with the file.
   CHECK_THAT(error_for("inward.off", head + verts + "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n"), Contains("inward.off: "));

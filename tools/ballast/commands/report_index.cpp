@@ -18,6 +18,8 @@
 
 #include "../commands.h"
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
+#include "ballast/shape/io/json_file.h"
 #include "ballast/shape/report/html.h"
 
 namespace ballast::cli {
@@ -61,13 +63,7 @@ std::optional<json> load_json(const fs::path& dir, const std::string& rel) {
   const fs::path p = dir / rel;
   std::error_code ec;
   if (!fs::exists(p, ec)) return std::nullopt;
-  if (!fs::is_regular_file(p, ec)) throw CliError(p.string() + ": not a regular file");
-  const std::string text = io::read_file(p.string());
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw CliError(p.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  return io::read_json_file(p.string());  // IoError (exit 2) for a FIFO, a folder, bad JSON, 1e400
 }
 
 // The value at `key` of object `j`, or a CliError naming the file and what is missing.
@@ -501,8 +497,13 @@ void read_hummel(const fs::path& dir, Stage& st) {
 
 // "name<TAB or spaces>seconds" per line, as scripts/main-job.sh writes.
 std::vector<std::pair<std::string, double>> read_times(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CliError("--times: cannot open '" + path + "'");
+  std::string text;
+  try {
+    text = io::read_input_file(path);
+  } catch (const io::IoError& e) {
+    throw CliError(std::string("--times: ") + e.what());
+  }
+  std::istringstream in(text);
   std::vector<std::pair<std::string, double>> out;
   std::string line;
   int no = 0;

@@ -16,7 +16,8 @@ namespace ballast::io {
 // (an IoError from the writer itself is passed on unchanged).
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
-// The file's bytes. IoError "cannot open <path>: <strerror>" or "cannot read <path>: <strerror>".
+// The file's bytes: read_input_file (input_file.h), so regular files only, within the size limit.
+// IoError "cannot open <path>: <strerror>", "cannot read <path>: <strerror>", or what the check refused.
 std::string read_file(const std::string& path);
 
 }  // namespace ballast::io

@@ -10,9 +10,15 @@
 
 namespace ballast::io {
 
+// Messages quote what a file holds ("got 'x1'"), and a binary or corrupt file holds anything: the
+// message is made one printable line of valid UTF-8 (control characters and invalid bytes become
+// \xNN), so that it can be printed and stored in a JSON report as it is.
+std::string printable(std::string_view text);
+
 class IoError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit IoError(const std::string& message) : std::runtime_error(printable(message)) {}
+  explicit IoError(const char* message) : IoError(std::string(message)) {}
 };
 
 // Runs `build` (typically a ConvexPolyhedron constructor) and turns a GeometryError into an IoError

@@ -32,6 +32,8 @@ class TextReader {
   const std::string& path() const { return path_; }
   int line_number() const { return line_; }
   bool at_end() const { return pos_ >= text_.size(); }
+  // Bytes after the current line: what a count on this line must fit in.
+  size_t remaining() const { return pos_ >= text_.size() ? 0 : text_.size() - pos_; }
 
   [[noreturn]] void fail(std::string_view what) const;
   // Exactly n tokens from `first` on, else "expected 3 coordinates, got 2".
@@ -39,8 +41,9 @@ class TextReader {
   // Token i as a finite double / an integer; `what` names it in the error ("x coordinate").
   double number(size_t i, std::string_view what) const;
   long long integer(size_t i, std::string_view what) const;
-  // Tokens first, first+1, first+2 as a point.
-  Vec3 point(size_t first) const;
+  // Tokens first, first+1, first+2 as a point: finite and within +-kMaxCoordinate (input_file.h).
+  // `context` prefixes the error ("triangle 12: ").
+  Vec3 point(size_t first, std::string_view context = {}) const;
 
  private:
   std::string path_;

@@ -81,9 +81,12 @@ set +e
 "$ballast" convert --out "$tmp/x" 2> /dev/null; rc=$?
 set -e
 [ "$rc" -eq 2 ] || fail "no inputs: exit code $rc, expected 2"
+# A missing file is bad usage (exit 2, before any work: no output folder), as the README says; a file
+# that exists but fails to convert is exit 1 (above).
 set +e
 "$ballast" convert "$tmp/nothing_here.stl" --out "$tmp/y" 2> "$tmp/missing.txt"; rc=$?
 set -e
-[ "$rc" -eq 1 ] || fail "missing file: exit code $rc, expected 1"
+[ "$rc" -eq 2 ] || fail "missing file: exit code $rc, expected 2"
 grep -q 'nothing_here.stl' "$tmp/missing.txt" || fail "missing file not named"
+[ ! -e "$tmp/y" ] || fail "missing file: the output folder was created"
 echo "convert: ok"

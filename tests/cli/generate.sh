@@ -81,7 +81,7 @@ expect_error() {  # expected-code pattern command...
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading "" --out "$tmp/e"
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 32/22 --out "$tmp/e"
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 22/22 --out "$tmp/e"
-expect_error 2 "--count: expected a positive integer" "$ballast" generate --count 0 --out "$tmp/e"
+expect_error 2 "--count: expected an integer from 1 to 10000000, got 0" "$ballast" generate --count 0 --out "$tmp/e"
 expect_error 2 "--form: mixed:RATIO: the flat fraction must be from 0 to 1" "$ballast" generate --count 5 --form mixed:1.5 --out "$tmp/e"
 expect_error 2 "--form: mixed:RATIO: the flat fraction must be from 0 to 1" "$ballast" generate --count 5 --form mixed:-0.1 --out "$tmp/e"
 expect_error 2 "--form: expected equant" "$ballast" generate --count 5 --form round --out "$tmp/e"
@@ -100,7 +100,7 @@ expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --ch
 expect_error 2 "--chip-depth: expected LO/HI" "$ballast" generate --count 5 --chip-depth 0.2 --out "$tmp/e"
 expect_error 2 "--min-face-fraction: expected" "$ballast" generate --count 5 --min-face-fraction -0.1 --out "$tmp/e"
 expect_error 2 "--min-edge-ratio: expected" "$ballast" generate --count 5 --min-edge-ratio 1 --out "$tmp/e"
-expect_error 2 "--match-evaluations: expected 1 to" "$ballast" generate --count 5 --match-evaluations 0 --out "$tmp/e"
+expect_error 2 "--match-evaluations: expected an integer from 1 to 100000" "$ballast" generate --count 5 --match-evaluations 0 --out "$tmp/e"
 expect_error 2 "--out DIR is required" "$ballast" generate --count 5
 [ ! -e "$tmp/e" ] || fail "a failed run created its output directory"
 echo "generate: all checks passed"

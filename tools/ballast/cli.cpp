@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 namespace ballast::cli {
 
@@ -28,7 +29,11 @@ Args::Args(std::vector<std::string> argv, std::set<std::string> flags) {
         continue;
       }
       if (!inline_value) {
-        if (i + 1 >= argv.size()) throw CliError("--" + key + ": missing value");
+        const bool next_is_option = i + 1 < argv.size() && argv[i + 1].size() > 2 && argv[i + 1].rfind("--", 0) == 0;
+        if (i + 1 >= argv.size() || next_is_option) {
+          without_value_.insert(key);
+          continue;
+        }
         val = argv[++i];
       }
       if (values_.count(key)) throw CliError("--" + key + " given twice");
@@ -46,6 +51,7 @@ bool Args::flag(const std::string& name) {
 
 std::optional<std::string> Args::value(const std::string& name) {
   read_.insert(name);
+  if (without_value_.count(name)) throw CliError("--" + name + ": missing value");
   auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
   return it->second;
@@ -71,7 +77,24 @@ long Args::integer(const std::string& name, long fallback) {
   return v ? parse_integer(*v, "--" + name) : fallback;
 }
 
+long Args::integer_in(const std::string& name, long fallback, long lo, long hi) {
+  auto v = value(name);
+  return v ? parse_integer_in(*v, "--" + name, lo, hi) : fallback;
+}
+
+std::uint64_t Args::seed(const std::string& name, std::uint64_t fallback) {
+  auto v = value(name);
+  if (!v) return fallback;
+  std::uint64_t x = 0;
+  const auto [ptr, ec] = std::from_chars(v->data(), v->data() + v->size(), x);
+  if (v->empty() || ec != std::errc() || ptr != v->data() + v->size())
+    throw CliError("--" + name + ": expected an integer from 0 to 18446744073709551615, got '" + *v + "'");
+  return x;
+}
+
 void Args::finish() const {
+  for (const auto& k : without_value_)
+    if (!read_.count(k)) throw CliError("unknown option --" + k + " (see --help)");
   for (const auto& [k, v] : values_)
     if (!read_.count(k)) throw CliError("unknown option --" + k + " (see --help)");
   for (const auto& k : given_flags_)
@@ -89,10 +112,18 @@ double parse_number(const std::string& text, const std::string& what) {
 }
 
 long parse_integer(const std::string& text, const std::string& what) {
+  return parse_integer_in(text, what, std::numeric_limits<long>::min(), std::numeric_limits<long>::max());
+}
+
+long parse_integer_in(const std::string& text, const std::string& what, long lo, long hi) {
   long x = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
-  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
-    throw CliError(what + ": expected an integer, got '" + text + "'");
+  const bool whole = !text.empty() && ptr == text.data() + text.size();
+  const std::string range = "from " + std::to_string(lo) + " to " + std::to_string(hi);
+  if (whole && ec == std::errc::result_out_of_range)
+    throw CliError(what + ": expected an integer " + range + ", got '" + text + "' (out of range)");
+  if (!whole || ec != std::errc()) throw CliError(what + ": expected an integer, got '" + text + "'");
+  if (x < lo || x > hi) throw CliError(what + ": expected an integer " + range + ", got " + text);
   return x;
 }
 

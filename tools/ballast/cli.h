@@ -5,6 +5,7 @@
 // reads is checked, and any problem is a CliError whose message is printed as one line
 // ("ballast convert: --max-faces: expected a positive integer, got 'abc'") with exit code 2.
 #pragma once
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -31,6 +32,10 @@ class Args {
   std::string required(const std::string& name);
   double number(const std::string& name, double fallback);                 // finite
   long integer(const std::string& name, long fallback);
+  // An integer option within [lo, hi]; else "--name: expected an integer from lo to hi, got '...'".
+  long integer_in(const std::string& name, long fallback, long lo, long hi);
+  // A seed: any integer from 0 to 2^64 - 1.
+  std::uint64_t seed(const std::string& name, std::uint64_t fallback);
   // Every option given must have been read by the command; otherwise "unknown option --x".
   void finish() const;
   bool help_requested() const { return help_; }
@@ -39,12 +44,17 @@ class Args {
   std::vector<std::string> positionals_;
   std::map<std::string, std::string> values_;
   std::set<std::string> given_flags_, read_;
+  // "--key" last on the line, or followed by another option: "missing value" if the command reads
+  // --key, "unknown option" if it does not (a typo is far likelier than a forgotten value).
+  std::set<std::string> without_value_;
   bool help_ = false;
 };
 
-// Parses a finite double / an integer, naming `what` in the error.
+// Parses a finite double / an integer, naming `what` in the error (with the accepted range when the
+// number is an integer too large for it).
 double parse_number(const std::string& text, const std::string& what);
 long parse_integer(const std::string& text, const std::string& what);
+long parse_integer_in(const std::string& text, const std::string& what, long lo, long hi);
 
 struct Command {
   const char* name;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <new>
 
 #include "commands.h"
 #include "ballast/shape/io/io_error.h"
@@ -76,8 +77,11 @@ int main(int argc, char** argv) {
   } catch (const ballast::GeometryError& e) {
     std::cerr << "ballast " << name << ": " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ballast " << name << ": out of memory (an input or a setting too large for this machine)\n";
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
     return 1;
   }
 }

@@ -33,6 +33,10 @@ Mat3 principal_axes_longest_first(const std::vector<Vec3>& p, const std::vector<
 
 }  // namespace
 
+double max_mass_kg(const GeneratorSettings& s) {
+  return static_cast<double>(kMaxRocks) * s.density_kg_m3 * s.sieve_upper_m * s.sieve_upper_m * s.sieve_upper_m;
+}
+
 void validate_settings(const GeneratorSettings& s) {
   if ((s.count > 0) == (s.mass_kg > 0.0))
     throw std::invalid_argument("give exactly one of count (a positive integer) and mass_kg (a positive mass)");
@@ -45,6 +49,13 @@ void validate_settings(const GeneratorSettings& s) {
     throw std::invalid_argument("grading: expected lower sieve < upper sieve, got " +
                                 io::exact_decimal(s.sieve_lower_m * 1e3) + " mm / " +
                                 io::exact_decimal(s.sieve_upper_m * 1e3) + " mm");
+  if (s.count > kMaxRocks)
+    throw std::invalid_argument("count: expected at most " + std::to_string(kMaxRocks) + " rocks per set, got " +
+                                std::to_string(s.count));
+  if (s.mass_kg > max_mass_kg(s))
+    throw std::invalid_argument("mass: expected at most " + io::exact_decimal(max_mass_kg(s)) + " kg (" +
+                                std::to_string(kMaxRocks) + " rocks of the upper sieve size), got " +
+                                io::exact_decimal(s.mass_kg));
   validate_form_spec(s.form);
   validate_chip_settings(s.chips);
   if (!(s.hard_core_ratio >= 0.0 && s.hard_core_ratio <= kMaxHardCoreRatio))
@@ -113,6 +124,11 @@ std::vector<GeneratedRock> generate_rocks(const GeneratorSettings& s, GeneratorR
   std::vector<Vec3> p;
   std::vector<Chip> chip_list;
   while (!done()) {
+    // Only mass mode can get here (count <= kMaxRocks): unusually light rocks; stop rather than grow.
+    if (report.accepted >= kMaxRocks)
+      throw std::invalid_argument("mass: " + std::to_string(kMaxRocks) + " rocks weigh only " +
+                                  io::exact_decimal(report.total_mass_kg) + " kg, less than the " +
+                                  io::exact_decimal(s.mass_kg) + " kg asked for (the cap on rocks per set)");
     if (report.cells_drawn > 10000 + 100 * report.accepted)
       throw GeometryError("generator: " + std::to_string(report.cells_drawn) + " cells drawn but only " +
                           std::to_string(report.accepted) +

@@ -139,6 +139,21 @@ void check_output_dir(const std::string& dir, const std::string& option) {
     throw IoError(what + ": cannot create it in " + ancestor.string() + ": " + std::strerror(errno));
 }
 
+void check_output_file(const std::string& path, const std::string& what) {
+  const std::string name = what + " " + path;
+  if (path.empty()) throw IoError(what + ": expected a file name, got ''");
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) throw IoError(name + ": is a folder, expected a file name");
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw IoError(name + ": exists and is not a regular file (a FIFO or a device?)");
+  fs::path folder = fs::absolute(path).lexically_normal().parent_path();
+  if (!fs::exists(folder, ec)) throw IoError(name + ": the folder " + folder.string() + " does not exist");
+  if (!fs::is_directory(folder, ec)) throw IoError(name + ": " + folder.string() + " is not a folder");
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw IoError(name + ": cannot write in " + folder.string() + ": " + std::strerror(errno));
+}
+
 void check_output_apart(const std::string& dir, const std::vector<std::string>& inputs, const std::string& option) {
   std::error_code ec;
   fs::path out = fs::weakly_canonical(final_path(dir), ec);

@@ -89,6 +89,12 @@ SyntheticScan make_synthetic_scan(Rng& rng, const SyntheticScanSpec& spec) {
   if (spec.faces < 4) throw GeometryError("synthetic scan: at least 4 faces, asked for " + std::to_string(spec.faces));
   if (spec.triangles < 80) throw GeometryError("synthetic scan: at least 80 triangles, asked for " + std::to_string(spec.triangles));
   if (!(spec.r_eq_m > 0) || !(spec.noise_rel >= 0)) throw GeometryError("synthetic scan: r_eq must be > 0 and noise >= 0");
+  if (spec.holes < 0 || spec.holes > kMaxSyntheticHoles)
+    throw GeometryError("synthetic scan: 0 to " + std::to_string(kMaxSyntheticHoles) + " holes, asked for " +
+                        std::to_string(spec.holes));
+  if (!(spec.min_crease_deg >= 0 && spec.min_crease_deg <= kMaxSyntheticCreaseDeg))
+    throw GeometryError("synthetic scan: a minimum crease from 0 to 45 degrees, asked for " +
+                        std::to_string(spec.min_crease_deg));
   SyntheticScan out;
   out.spec = spec;
   const Vec3 semi = semi_axes_for(rng, spec.form);

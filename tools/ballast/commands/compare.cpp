@@ -12,6 +12,7 @@
 #include "../commands.h"
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/number_text.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/report/compare_report.h"
 #include "ballast/shape/report/plot.h"
 #include "stats_input.h"
@@ -35,7 +36,7 @@ int run(Args& args) {
   filter.min_edge_length_ratio = args.number("min-edge-ratio", filter.min_edge_length_ratio);
   const std::string units_a = args.value_or("units-a", ""), units_b = args.value_or("units-b", "");
   const auto label_a = args.value("label-a"), label_b = args.value("label-b");
-  const long examples = args.integer("examples", 6);
+  const long examples = args.integer_in("examples", 6, 0, 60);
   args.finish();
   if (args.positionals().size() != 2)
     throw CliError("expected two sets A and B, got " + std::to_string(args.positionals().size()) + " (see --help)");
@@ -48,10 +49,10 @@ int run(Args& args) {
   if (!(filter.min_edge_length_ratio >= 0.0 && filter.min_edge_length_ratio < 1.0))
     throw CliError("--min-edge-ratio: expected a fraction of r_eq from 0 to below 1, got " +
                    io::exact_decimal(filter.min_edge_length_ratio));
-  if (examples < 0 || examples > 60)
-    throw CliError("--examples: expected 0 to 60 rocks per set, got " + std::to_string(examples));
   if (report::find_gnuplot().empty())
     throw CliError("gnuplot not found on PATH: install the Debian package gnuplot-nox (apt-get install gnuplot-nox)");
+  io::OutputSet outputs(out_dir);  // an existing file as --out: refused before any work
+  outputs.protect(args.positionals());
 
   LoadedSet A = load_set(args.positionals()[0], "A", "units-a", units_a);
   LoadedSet B = load_set(args.positionals()[1], "B", "units-b", units_b);
@@ -131,13 +132,11 @@ int run(Args& args) {
     if (s.differs) differing.push_back(s.name);
   doc["differing_statistics"] = differing;
 
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw CliError("--out: cannot create directory '" + out_dir + "': " + ec.message());
   const auto json_path = std::filesystem::path(out_dir) / "compare.json";
   const auto html_path = std::filesystem::path(out_dir) / "report.html";
-  io::write_file_atomically(json_path.string(), [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
-  io::write_file_atomically(html_path.string(), [&](std::ostream& out) { out << html; });
+  io::write_file_atomically(outputs.path("compare.json"), [&](std::ostream& out) { out << doc.dump(2) << '\n'; });
+  io::write_file_atomically(outputs.path("report.html"), [&](std::ostream& out) { out << html; });
+  outputs.commit();
 
   for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
   std::printf("A: %s (%zu rocks)   B: %s (%zu rocks)   alpha %g, %g %% confidence intervals\n", A.label.c_str(),
@@ -184,7 +183,8 @@ const Command kCompare{
     "                         Native sets in mm are converted to metres, and the report says so. Sizes that\n"
     "                         differ by more than 100x with a side of unknown unit are refused.\n"
     "  --label-a, --label-b   names for legends (default: folder/file)\n"
-    "  --examples N           rocks of each set in the gallery (default 6, evenly spaced through the set)\n",
+    "  --examples N           rocks of each set in the gallery (default 6, 0 to 60, evenly spaced through the set)\n"
+    "DIR appears complete or not at all: both files are written into a staging folder beside it first.\n",
     run,
     {}};
 

@@ -15,6 +15,7 @@
 #include "../commands.h"
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/off.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/io/shape_set.h"
 #include "ballast/shape/scan/convert_scan.h"
 #include "ballast/shape/scan/scan_html.h"
@@ -32,29 +33,35 @@ bool is_scan_extension(const fs::path& p) {
 }
 
 // Files, folders (every scan file inside, recursively, sorted) and quoted globs, in the order given.
-std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs, std::vector<std::string>& missing) {
+// An input that names nothing (a missing file, a pattern that matches nothing, a folder without scans)
+// is bad usage: a CliError before any work, so that a typo never converts half a batch.
+std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs) {
+  std::vector<std::string> missing;
   std::vector<std::string> files;
   for (const std::string& in : inputs) {
     if (in.find_first_of("*?[") != std::string::npos && !fs::exists(in)) {
       glob_t g{};
-      if (::glob(in.c_str(), 0, nullptr, &g) == 0) {
+      const size_t before = files.size();
+      if (::glob(in.c_str(), 0, nullptr, &g) == 0)
         for (size_t i = 0; i < g.gl_pathc; ++i)
           if (!fs::is_directory(g.gl_pathv[i])) files.emplace_back(g.gl_pathv[i]);
-      } else {
-        missing.push_back(in + ": no file matches this pattern");
-      }
+      if (files.size() == before) missing.push_back(in + ": no file matches this pattern");
       globfree(&g);
     } else if (fs::is_directory(in)) {
       std::vector<std::string> found;
-      for (const auto& e : fs::recursive_directory_iterator(in))
+      for (const auto& e : fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied))
         if (e.is_regular_file() && is_scan_extension(e.path())) found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
       if (found.empty()) missing.push_back(in + ": folder holds no scan files (.stl .obj .ply .off .pcd .xyz)");
       files.insert(files.end(), found.begin(), found.end());
     } else {
-      files.push_back(in);  // missing files fail in the reader with a message naming them
+      std::error_code ec;
+      if (!fs::exists(fs::symlink_status(in, ec))) missing.push_back(in + ": no such file");
+      files.push_back(in);  // other unreadable files fail in the reader with a message naming them
     }
   }
+  if (!missing.empty())
+    throw CliError(missing.front() + (missing.size() > 1 ? " (and " + std::to_string(missing.size() - 1) + " more)" : ""));
   return files;
 }
 
@@ -62,7 +69,7 @@ int run(Args& args) {
   const std::string out_dir = args.required("out");
   scan::ConvertOptions opt;
   opt.units = args.value_or("units", "auto");
-  opt.max_faces = static_cast<int>(args.integer("max-faces", 40));
+  opt.max_faces = static_cast<int>(args.integer_in("max-faces", 40, 4, 1000));
   if (auto t = args.value("tolerance")) opt.tolerance = parse_number(*t, "--tolerance");
   opt.min_face_fraction = args.number("min-face-fraction", 0.005);
   opt.angle_deg = args.number("angle", 15.0);
@@ -77,9 +84,13 @@ int run(Args& args) {
   if (!(opt.min_face_fraction >= 0 && opt.min_face_fraction < 0.2)) throw CliError("--min-face-fraction: expected 0 <= F < 0.2");
   if (!(opt.angle_deg >= 2 && opt.angle_deg <= 45)) throw CliError("--angle: expected 2..45 degrees");
 
+  const std::vector<std::string> files = expand_inputs(args.positionals());
+  // The outputs must not replace a scan, nor land where the next run would read them as scans.
+  std::vector<std::string> inputs = args.positionals();
+  inputs.insert(inputs.end(), files.begin(), files.end());
+  io::check_output_apart(out_dir, inputs);
+  io::OutputSet outputs(out_dir);
   std::vector<std::string> failures;
-  const std::vector<std::string> files = expand_inputs(args.positionals(), failures);
-  fs::create_directories(out_dir);
   io::ShapeSet set;
   set.provenance = io::make_provenance();
   nlohmann::json options = {{"units", opt.units}, {"max_faces", opt.max_faces},
@@ -96,8 +107,7 @@ int run(Args& args) {
       std::string stem = fs::path(file).stem().string();
       for (int k = 2; stems.count(stem); ++k) stem = fs::path(file).stem().string() + "_" + std::to_string(k);
       stems.insert(stem);
-      const std::string off = (fs::path(out_dir) / (stem + ".off")).string();
-      io::write_off(r.polyhedron, off);
+      io::write_off(r.polyhedron, outputs.path(stem + ".off"));
       r.record["output"] = stem + ".off";
       r.record["name"] = stem;
       nlohmann::json attributes = {{"source_file", file},       {"units_read", r.record["units"]},
@@ -114,18 +124,22 @@ int run(Args& args) {
       records.push_back(std::move(r.record));
     } catch (const std::exception& e) {
       // IoError / GeometryError name the file already; anything else gets the name here.
-      std::string what = e.what();
-      if (what.find(file) == std::string::npos) what = file + ": " + what;
+      std::string what = io::printable(e.what());
+      if (what.find(io::printable(file)) == std::string::npos) what = io::printable(file) + ": " + what;
       failures.push_back(what);
       records.push_back({{"input", file}, {"error", what}});
     }
   }
   set.provenance["sources"] = sources;
-  if (!set.shapes.empty()) io::write_shape_set(set, (fs::path(out_dir) / "shapes.shapes.json").string());
+  if (!set.shapes.empty()) io::write_shape_set(set, outputs.path("shapes.shapes.json"));
   nlohmann::json report = {{"tool", "ballast convert"}, {"tool_version", BALLAST_VERSION}, {"options", options},
                            {"converted", set.shapes.size()}, {"failed", failures.size()}, {"records", records}};
-  io::write_file_atomically((fs::path(out_dir) / "convert.json").string(), [&](std::ostream& o) { o << report.dump(1) << "\n"; });
-  if (html && !pictures.empty()) scan::write_scan_html(pictures, (fs::path(out_dir) / "index.html").string());
+  // Input paths are not always UTF-8 (old file systems): replaced, not a failure to write the report.
+  io::write_file_atomically(outputs.path("convert.json"), [&](std::ostream& o) {
+    o << report.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  });
+  if (html && !pictures.empty()) scan::write_scan_html(pictures, outputs.path("index.html"));
+  outputs.commit();
   for (const std::string& f : failures) std::cerr << "ballast convert: " << f << "\n";
   if (!quiet)
     std::cout << "converted " << set.shapes.size() << " of " << files.size() << " inputs into " << out_dir
@@ -151,7 +165,9 @@ const Command kConvert{
     "faces, vertices, volume_scan_m3 (closed meshes), volume_hull_m3, volume_poly_m3, r_eq_m (of the polyhedron),\n"
     "hausdorff_rel and rms_rel (scan/polyhedron distances over r_eq), convexity (scan/hull volume), seconds,\n"
     "warnings; a failed input has input and error. --compare-hull adds hull_rms_rel, hull_hausdorff_rel.\n"
-    "--html writes DIR/index.html: scan and polyhedron side by side per rock. Exit code 1 if any input failed.\n",
+    "--html writes DIR/index.html: scan and polyhedron side by side per rock. Exit code 1 if any input failed;\n"
+    "2, before any work, if an INPUT names nothing or DIR holds an input or lies inside an input folder.\n"
+    "DIR appears complete or not at all (files already in it that this run does not write are kept).\n",
     run,
     {"compare-hull", "html", "quiet"}};
 

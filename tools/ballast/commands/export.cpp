@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "../commands.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/io/shape_set.h"
 #include "ballast/shape/io/vtk.h"
 
@@ -20,6 +21,7 @@ int run(Args& args) {
   if (units != "m" && units != "mm") throw CliError("--units: expected m or mm, got '" + units + "'");
   const std::string& in = args.positionals()[0];
   const std::string& out = args.positionals()[1];
+  io::check_output_file(out);  // before reading: a folder or a missing folder as OUT is bad usage
   const io::ShapeSet set = io::read_shapes_any(in);
   if (ends_with(out, ".vtp")) {
     std::vector<ConvexPolyhedron> shapes;

@@ -12,6 +12,7 @@
 #include "ballast/shape/generate/nuclei.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/off.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/io/shape_set.h"
 
 namespace ballast::cli {
@@ -80,24 +81,28 @@ int run(Args& args) {
   match_options.filter.min_face_area_fraction =
       args.number("min-face-fraction", match_options.filter.min_face_area_fraction);
   match_options.filter.min_edge_length_ratio = args.number("min-edge-ratio", match_options.filter.min_edge_length_ratio);
-  const long match_evaluations = args.integer("match-evaluations", match_options.max_evaluations);
+  const long match_evaluations = args.integer_in("match-evaluations", match_options.max_evaluations, 1, 100000);
   s.density_kg_m3 = args.number("density", s.density_kg_m3);
-  const long seed = args.integer("seed", 1);
+  s.seed = args.seed("seed", 1);
   const bool write_off = args.flag("off");
   const auto match = args.value("match");
   args.finish();
   if (!args.positionals().empty()) throw CliError("unexpected argument '" + args.positionals()[0] + "' (see --help)");
   if (count.has_value() == mass.has_value()) throw CliError("give exactly one of --count N and --mass KG");
   if (count) {
-    s.count = parse_integer(*count, "--count");
-    if (s.count <= 0) throw CliError("--count: expected a positive integer, got " + *count);
     // Every rock is held in memory (a few kB each) before the set is written.
-    if (s.count > 10'000'000) throw CliError("--count: expected at most 10000000 rocks per set, got " + *count);
+    s.count = parse_integer_in(*count, "--count", 1, generate::kMaxRocks);
   } else {
     s.mass_kg = parse_number(*mass, "--mass");
     if (!(s.mass_kg > 0.0)) throw CliError("--mass: expected a positive mass in kg, got " + *mass);
   }
   std::tie(s.sieve_lower_m, s.sieve_upper_m) = parse_grading_m(grading);
+  if (!(s.density_kg_m3 >= 1.0 && s.density_kg_m3 <= 1e5))
+    throw CliError("--density: expected 1 to 100000 kg/m^3, got " + io::exact_decimal(s.density_kg_m3));
+  if (mass && s.mass_kg > generate::max_mass_kg(s))
+    throw CliError("--mass: expected at most " + io::exact_decimal(generate::max_mass_kg(s)) + " kg, what " +
+                   std::to_string(generate::kMaxRocks) + " rocks (the cap on a set, as for --count) of the upper sieve size " +
+                   "weigh at this density; got " + *mass);
   try {
     s.form = generate::parse_form_spec(form);
   } catch (const std::invalid_argument& e) {
@@ -107,15 +112,12 @@ int run(Args& args) {
     throw CliError(
         "--hard-core: expected a ratio of the minimum nucleus distance to the mean spacing from 0 to 0.85, got " +
         io::exact_decimal(s.hard_core_ratio));
-  if (!(s.density_kg_m3 > 0.0)) throw CliError("--density: expected a positive density in kg/m^3");
   if (!(s.chips.mean_count >= 0.0 && s.chips.mean_count <= generate::kMaxChipMeanCount))
     throw CliError("--chips: expected a mean number of chips per rock from 0 to " +
                    io::exact_decimal(generate::kMaxChipMeanCount) + ", got " + io::exact_decimal(s.chips.mean_count));
   if (!(s.chips.count_spread >= 0.0 && s.chips.count_spread <= 1.0))
     throw CliError("--chip-spread: expected 0 to 1, got " + io::exact_decimal(s.chips.count_spread));
   if (chip_depth) std::tie(s.chips.depth_lo, s.chips.depth_hi) = parse_chip_depth(*chip_depth);
-  if (match_evaluations < 1 || match_evaluations > 100000)
-    throw CliError("--match-evaluations: expected 1 to 100000, got " + std::to_string(match_evaluations));
   match_options.max_evaluations = static_cast<int>(match_evaluations);
   if (!(match_options.filter.min_face_area_fraction >= 0.0 && match_options.filter.min_face_area_fraction < 1.0))
     throw CliError("--min-face-fraction: expected a fraction of the surface from 0 to below 1, got " +
@@ -123,9 +125,16 @@ int run(Args& args) {
   if (!(match_options.filter.min_edge_length_ratio >= 0.0 && match_options.filter.min_edge_length_ratio < 1.0))
     throw CliError("--min-edge-ratio: expected a fraction of r_eq from 0 to below 1, got " +
                    io::exact_decimal(match_options.filter.min_edge_length_ratio));
-  if (seed < 0) throw CliError("--seed: expected a non-negative integer, got " + std::to_string(seed));
-  s.seed = static_cast<std::uint64_t>(seed);
   if (out_dir.empty()) throw CliError("--out DIR is required");
+  io::OutputSet outputs(out_dir);  // an existing file as --out: refused before the match search
+  const auto final_set_path = std::filesystem::path(out_dir) / "rocks.shapes.json";
+  if (match) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(*match, final_set_path, ec))
+      throw CliError("--match " + *match + " is the set this run would write (" + final_set_path.string() +
+                     "); choose another --out");
+    outputs.protect({*match});
+  }
   nlohmann::json match_record;
   if (match) {
     std::vector<ConvexPolyhedron> target;
@@ -176,23 +185,17 @@ int run(Args& args) {
   } catch (const std::invalid_argument& e) {
     throw CliError(e.what());
   }
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw CliError("--out: cannot create directory '" + out_dir + "': " + ec.message());
   io::ShapeSet set = generate::make_shape_set(rocks, s, report);
   if (match) {
     set.provenance["match"] = match_record;
     // The class keeps its name, but its ranges are the fitted ones, not the documented defaults.
     set.provenance["generator"]["form"]["fitted_by_match"] = true;
   }
-  const std::string set_path = (std::filesystem::path(out_dir) / "rocks.shapes.json").string();
-  io::write_shape_set(set, set_path);
-  if (write_off) {
-    const auto off_dir = std::filesystem::path(out_dir) / "off";
-    std::filesystem::create_directories(off_dir, ec);
-    if (ec) throw CliError("--off: cannot create directory '" + off_dir.string() + "': " + ec.message());
-    for (const auto& e : set.shapes) io::write_off(e.shape, (off_dir / (e.name + ".off")).string());
-  }
+  const std::string set_path = final_set_path.string();
+  io::write_shape_set(set, outputs.path("rocks.shapes.json"));
+  if (write_off)
+    for (const auto& e : set.shapes) io::write_off(e.shape, outputs.path("off/" + e.name + ".off"));
+  outputs.commit();
   std::printf("wrote %zu rocks (%.3f kg; %ld equant, %ld flat, %ld elongated) to %s%s\n", rocks.size(),
               report.total_mass_kg, report.equant, report.flat, report.elongated, set_path.c_str(),
               write_off ? " and off/*.off" : "");
@@ -217,8 +220,9 @@ const Command kGenerate{
     "size (the intermediate extent of its minimal-width box) is uniform in the grading interval: every rock\n"
     "passes the upper sieve and is retained on the lower. Cells with fewer than 8 vertices or S/L < 0.15 are\n"
     "rejected and counted.\n\n"
-    "  --count N         number of rocks; or\n"
-    "  --mass KG         total mass (the last rock crosses it)\n"
+    "  --count N         number of rocks (1 to 10000000); or\n"
+    "  --mass KG         total mass (the last rock crosses it), at most what 10000000 rocks of the upper\n"
+    "                    sieve size weigh (10^7 x density x upper^3)\n"
     "  --grading D/D     sieve interval in mm (default 22/32)\n"
     "  --form F          equant (I/L, S/I ~ U(0.7,1)), flat (S/I ~ U(0.4,0.6)), elongated (I/L ~ U(0.4,0.6)),\n"
     "                    or mixed:RATIO (each rock flat with probability RATIO, else equant). Default equant.\n"
@@ -229,10 +233,11 @@ const Command kGenerate{
     "                    faces gives one face and two vertices more). The count is Poisson per rock.\n"
     "  --chip-spread W   0 to 1 (default 0): each rock's Poisson mean is uniform in MEAN*(1-W)..MEAN*(1+W)\n"
     "  --chip-depth LO/HI  chip depth ~ U(LO, HI) times the rock's r_eq, 0 < LO <= HI < 1 (default 0.05/0.2)\n"
-    "  --density KG_M3   for masses (default 2700)\n"
-    "  --seed S          mt19937_64 seed (default 1); the same seed gives byte-identical files\n"
+    "  --density KG_M3   for masses (default 2700; 1 to 100000)\n"
+    "  --seed S          mt19937_64 seed (default 1; 0 to 2^64-1); the same seed gives byte-identical files\n"
     "  --out DIR         writes DIR/rocks.shapes.json (provenance: every setting and the rejection counts;\n"
-    "                    attributes per rock: form, imposed ratios, sieve_size_m, mass_kg, chips when chipping)\n"
+    "                    attributes per rock: form, imposed ratios, sieve_size_m, mass_kg, chips when chipping);\n"
+    "                    DIR appears complete or not at all\n"
     "  --off             also writes DIR/off/<rock>.off\n"
     "  --match SET       first search the hard-core ratio, the form class's I/L and S/I ranges (centres and\n"
     "                    widths), the chip count, spread and depth so that the rocks match SET on face and vertex\n"

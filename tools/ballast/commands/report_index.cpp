@@ -20,6 +20,7 @@
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/json_file.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/report/html.h"
 
 namespace ballast::cli {
@@ -532,6 +533,9 @@ int run(Args& args) {
   const fs::path dir = args.positionals()[0];
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw CliError(dir.string() + ": not a directory");
+  // One output, DIR/index.html, written atomically (no staging folder: the stages' outputs in DIR are
+  // its inputs); a folder in its place is refused before anything is read.
+  io::check_output_file((dir / "index.html").string(), "DIR");
   std::vector<std::pair<std::string, double>> times;
   if (times_path) times = read_times(*times_path);
 

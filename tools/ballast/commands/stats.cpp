@@ -11,6 +11,7 @@
 #include "../commands.h"
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/number_text.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/shape_stats/compare.h"
 #include "stats_input.h"
 
@@ -63,26 +64,32 @@ int run(Args& args) {
     throw CliError("expected at least one SET (a .shapes.json, .off, .obj, .stl or .txt file)");
   if (out_dir.empty()) throw CliError("--out DIR is required");
 
+  io::OutputSet outputs(out_dir);  // an existing file as --out: refused before any work
+  outputs.protect(args.positionals());
   std::vector<LoadedSet> sets;
   for (size_t i = 0; i < args.positionals().size(); ++i)
     sets.push_back(load_set(args.positionals()[i], "SET " + std::to_string(i + 1), "units", units));
 
   // One set: DIR/shapes.csv and DIR/summary.json; several: DIR/<name>/..., names from the files.
-  std::vector<std::filesystem::path> dirs;
+  // `dirs` are the folders as the user will find them; the files are written into the staging folder.
+  std::vector<std::filesystem::path> dirs, staged;
   std::set<std::string> used, stems;
   bool stems_unique = true;
   for (const auto& s : sets) stems_unique = stems.insert(subdir_name(s.path, false)).second && stems_unique;
   for (size_t i = 0; i < sets.size(); ++i) {
     if (sets.size() == 1) {
       dirs.emplace_back(out_dir);
+      staged.emplace_back(outputs.stage());
       continue;
     }
     std::string name = subdir_name(sets[i].path, !stems_unique);
     if (used.count(name)) name += "_" + std::to_string(i + 1);
     used.insert(name);
     dirs.push_back(std::filesystem::path(out_dir) / name);
+    staged.push_back(std::filesystem::path(outputs.stage()) / name);
   }
 
+  std::vector<std::string> written;  // printed once the outputs are in place
   std::printf("%-28s %7s %8s %8s %8s %8s %10s %9s\n", "set", "rocks", "faces", "vertices", "I/L", "S/I", "sphericity",
               "sieve mm");
   for (size_t i = 0; i < sets.size(); ++i) {
@@ -102,10 +109,10 @@ int run(Args& args) {
       }
     }
     std::error_code ec;
-    std::filesystem::create_directories(dirs[i], ec);
-    if (ec) throw CliError("--out: cannot create directory '" + dirs[i].string() + "': " + ec.message());
+    std::filesystem::create_directories(staged[i], ec);
+    if (ec) throw CliError("--out: cannot create directory '" + staged[i].string() + "': " + ec.message());
 
-    io::write_file_atomically((dirs[i] / "shapes.csv").string(), [&](std::ostream& out) {
+    io::write_file_atomically((staged[i] / "shapes.csv").string(), [&](std::ostream& out) {
       out << "name";
       for (const auto& h : rock_csv_header()) out << ',' << h;
       out << '\n';
@@ -118,7 +125,7 @@ int run(Args& args) {
     if (write_pooled) {
       starts.push_back(
           {d.pooled.face_area_m2.size(), d.pooled.face_angle_rad.size(), d.pooled.dihedral_angle_rad.size()});
-      io::write_file_atomically((dirs[i] / "pooled.csv").string(), [&](std::ostream& out) {
+      io::write_file_atomically((staged[i] / "pooled.csv").string(), [&](std::ostream& out) {
         out << "name,quantity,value\n";
         for (size_t r = 0; r < d.rocks.size(); ++r) {
           const std::string name = csv_field(ls.set.shapes[r].name);
@@ -165,16 +172,18 @@ int run(Args& args) {
     nlohmann::json stats = nlohmann::json::object();
     for (const Statistic& s : d.statistics()) stats[s.name] = statistic_summary(s);
     summary["statistics"] = stats;
-    io::write_file_atomically((dirs[i] / "summary.json").string(),
+    io::write_file_atomically((staged[i] / "summary.json").string(),
                               [&](std::ostream& out) { out << summary.dump(2) << '\n'; });
     const auto mean = [&](const char* name) { return stats[name]["mean"].get<double>(); };
     std::string label = ls.label.size() > 28 ? "…" + ls.label.substr(ls.label.size() - 26) : ls.label;
     std::printf("%-28s %7zu %8.2f %8.2f %8.3f %8.3f %10.3f %9.2f\n", label.c_str(), d.rocks.size(),
                 mean("faces_filtered"), mean("vertices_filtered"), mean("elongation"), mean("flatness"),
                 mean("sphericity"), mean("sieve_size_m") * 1e3);
-    std::printf("  wrote %s and %s%s\n", (dirs[i] / "shapes.csv").c_str(), (dirs[i] / "summary.json").c_str(),
-                write_pooled ? " and pooled.csv" : "");
+    written.push_back("  wrote " + (dirs[i] / "shapes.csv").string() + " and " + (dirs[i] / "summary.json").string() +
+                      (write_pooled ? " and pooled.csv" : ""));
   }
+  outputs.commit();
+  for (const std::string& line : written) std::printf("%s\n", line.c_str());
   std::printf("means; faces and vertices after the filter: %s\n", filter.text().c_str());
   return 0;
 }
@@ -199,7 +208,8 @@ const Command kStats{
     "  --min-edge-ratio R     edges shorter than R r_eq are contracted (default 0.05)\n"
     "  --units m|mm           the length unit of files that declare none (.off, .obj, .stl, .txt); default m\n"
     "  --pooled               also DIR/pooled.csv: every pooled value (name, quantity, value): face areas (m^2),\n"
-    "                         area fractions, face polygon angles and dihedral angles (deg)\n",
+    "                         area fractions, face polygon angles and dihedral angles (deg)\n"
+    "DIR appears complete or not at all: every file is written into a staging folder beside it first.\n",
     run,
     {"pooled"}};
 

@@ -37,7 +37,14 @@ struct GeneratorSettings {
   std::uint64_t seed = 1;
 };
 
-// std::invalid_argument naming the parameter and what was expected.
+// The most rocks one set may hold (every rock is held in memory, a few kB each, until the set is written).
+inline constexpr long kMaxRocks = 10'000'000;
+// The largest total mass asked for: what kMaxRocks rocks of the upper sieve size's cube weigh. A rock
+// passes the upper sieve, so its mass is below that of such a cube times its elongation; the cap keeps
+// the rock count near kMaxRocks whatever the grading.
+double max_mass_kg(const GeneratorSettings& s);
+
+// std::invalid_argument naming the parameter and what was expected (count and mass within the caps).
 void validate_settings(const GeneratorSettings& s);
 nlohmann::json to_json(const GeneratorSettings& s);
 

@@ -28,6 +28,11 @@ namespace ballast::io {
 // not writable". `option` names the command-line option in the message.
 void check_output_dir(const std::string& dir, const std::string& option = "--out");
 
+// Checks, before any work, that `path` can be written as one output file (write_file_atomically puts a
+// temporary beside it): not an existing folder or special file, in an existing, writable folder.
+// IoError "<what> <path>: is a folder, expected a file name", "...: the folder <f> does not exist".
+void check_output_file(const std::string& path, const std::string& what = "OUT");
+
 // Refuses an output folder that holds one of the inputs (at any depth) or lies inside an input folder,
 // where the outputs would replace inputs or be read as inputs by the next run. IoError naming both.
 void check_output_apart(const std::string& dir, const std::vector<std::string>& inputs,

@@ -18,13 +18,18 @@ namespace ballast::scan {
 enum class ScanForm { Equant, Flat, Elongated };
 const char* to_string(ScanForm form);
 
+// Each hole removes about 0.5 % of the surface: 20 remove at most a tenth, so the scan stays a scan.
+inline constexpr int kMaxSyntheticHoles = 20;
+// Random tangent polyhedra with 8 or more faces rarely turn by more than this at every edge.
+inline constexpr double kMaxSyntheticCreaseDeg = 45.0;
+
 struct SyntheticScanSpec {
   int faces = 12;                 // face count of the true polyhedron, >= 4
   ScanForm form = ScanForm::Equant;
   double r_eq_m = 0.025;          // equivalent-sphere radius of the true polyhedron
   int triangles = 20000;          // approximate triangle count of the scan (>= 80)
   double noise_rel = 0.005;       // standard deviation of the surface noise, relative to r_eq
-  int holes = 0;                  // small holes cut into the mesh (each about 0.5 % of the surface)
+  int holes = 0;                  // small holes cut into the mesh (each about 0.5 % of the surface), <= 20
   // Every edge of the truth turns the surface by at least this angle (between the two face normals):
   // a crease of a few degrees under 1 % noise is not a face anyone could see, so such draws are redrawn.
   double min_crease_deg = 10;

@@ -15,6 +15,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 
 option(BALLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BALLAST_BENCHMARKS "Build the Google Benchmark kernels in bench/" ON)
+option(BALLAST_FUZZ "Build the libFuzzer targets in tests/fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 include(BallastWarnings)
 
 # Dependencies: all from Debian 12 packages (scripts/setup.sh installs them).

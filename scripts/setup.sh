@@ -11,6 +11,7 @@ packages=(
   voro++-dev nlohmann-json3-dev libomp-dev libtomlplusplus-dev
   libjs-three
   gnuplot-nox chromium chromium-driver
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

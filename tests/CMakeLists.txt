@@ -41,3 +41,8 @@ foreach(src ${ALL_TEST_SOURCES})
     message(FATAL_ERROR "${src}: a test name contains ';' (CTest would run nothing and pass): ${bad}")
   endif()
 endforeach()
+
+# libFuzzer targets, one per reader (scripts/fuzz.sh configures a clang build with BALLAST_FUZZ=ON).
+if(BALLAST_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -33,17 +33,18 @@ long long vertex_reference(const TextReader& in, size_t token, long long vertice
 
 }  // namespace
 
-ConvexPolyhedron read_obj(const std::string& path) {
+PolygonMesh read_obj_mesh(const std::string& path, NonFinite non_finite) {
   TextReader in(path, read_input_file(path));
-  std::vector<Vec3> vertices;
-  std::vector<std::vector<int>> faces;
+  PolygonMesh mesh;
+  std::vector<Vec3>& vertices = mesh.vertices;
+  std::vector<std::vector<int>>& faces = mesh.faces;
   std::vector<int> face_lines;
   while (in.next()) {
     const std::string_view keyword = in[0];
     if (keyword == "v") {
       const size_t n = in.size() - 1;
       if (n != 3 && n != 4 && n != 6) in.fail("expected 3 coordinates (then optionally w, or r g b), got " + std::to_string(n));
-      vertices.push_back(in.point(1));
+      vertices.push_back(in.point(1, {}, non_finite == NonFinite::Accept));
     } else if (keyword == "f") {
       if (in.size() < 4) in.fail("a face has " + std::to_string(in.size() - 1) + " vertices, expected at least 3");
       std::vector<int>& face = faces.emplace_back();
@@ -63,7 +64,12 @@ ConvexPolyhedron read_obj(const std::string& path) {
       if (i >= static_cast<int>(vertices.size()))
         throw error_at(path, face_lines[f], "vertex reference " + std::to_string(i + 1) + " out of range, the file has " +
                                                 std::to_string(vertices.size()) + " vertices");
-  return with_file_context(path, [&] { return ConvexPolyhedron::from_mesh(std::move(vertices), faces); });
+  return mesh;
+}
+
+ConvexPolyhedron read_obj(const std::string& path) {
+  PolygonMesh mesh = read_obj_mesh(path);
+  return with_file_context(path, [&] { return ConvexPolyhedron::from_mesh(std::move(mesh.vertices), mesh.faces); });
 }
 
 void write_obj(const ConvexPolyhedron& shape, const std::string& path) {

@@ -19,7 +19,7 @@ long long count(const TextReader& in, size_t i, const char* what) {
 
 }  // namespace
 
-PolygonMesh read_off_mesh(const std::string& path) {
+PolygonMesh read_off_mesh(const std::string& path, NonFinite non_finite) {
   TextReader in(path, read_input_file(path));
   if (!in.next()) in.fail("empty file, expected an OFF header or the vertex and face counts");
   size_t first = 0;
@@ -46,7 +46,7 @@ PolygonMesh read_off_mesh(const std::string& path) {
     in.expect_line("vertex " + std::to_string(v) + " of " + std::to_string(nv));
     if (extended && in.size() > 3) in.expect_count(0, in.size(), "coordinates");
     else in.expect_count(0, 3, "coordinates");
-    mesh.vertices.push_back(in.point(0));
+    mesh.vertices.push_back(in.point(0, {}, non_finite == NonFinite::Accept));
   }
   mesh.faces.reserve(reserve_for(static_cast<uint64_t>(nf), 8, in.remaining()));
   for (long long f = 0; f < nf; ++f) {

@@ -41,7 +41,7 @@ bool looks_like_ascii(const std::string& bytes) {
   return start != std::string::npos && bytes.compare(start, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
 }
 
-using Triangle = std::array<Vec3, 3>;
+using Triangle = StlTriangle;
 
 std::vector<Triangle> parse_binary(const std::string& path, const std::string& bytes, uint32_t count) {
   std::vector<Triangle> triangles(count);
@@ -56,7 +56,9 @@ std::vector<Triangle> parse_binary(const std::string& path, const std::string& b
   return triangles;
 }
 
-std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
+}  // namespace
+
+std::vector<Triangle> parse_ascii_stl(const std::string& path, std::string bytes, NonFinite non_finite) {
   TextReader in(path, std::move(bytes), '\0');
   std::vector<Triangle> triangles;
   bool in_solid = false, in_facet = false, in_loop = false;
@@ -76,7 +78,8 @@ std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
     } else if (keyword == "vertex" && in_loop) {
       if (corners == 3) in.fail("a fourth vertex in a facet, expected 'endloop' after 3");
       in.expect_count(1, 3, "coordinates");
-      triangles.back()[corners++] = in.point(1, "triangle " + std::to_string(triangles.size() - 1) + ": ");
+      triangles.back()[corners++] =
+          in.point(1, "triangle " + std::to_string(triangles.size() - 1) + ": ", non_finite == NonFinite::Accept);
     } else if (keyword == "endloop" && in_loop) {
       if (corners != 3) in.fail("a facet with " + std::to_string(corners) + " vertices, expected 3");
       in_loop = false;
@@ -95,6 +98,8 @@ std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
   if (in_solid) in.fail(std::string("unexpected end of file, expected ") + (in_facet ? "the rest of the facet" : "'endsolid'"));
   return triangles;
 }
+
+namespace {
 
 std::vector<Vec3> weld(const std::vector<Triangle>& triangles) {
   std::map<std::array<double, 3>, int> seen;
@@ -162,7 +167,7 @@ ConvexPolyhedron read_stl(const std::string& path) {
       bytes.size() == kPreambleBytes + uint64_t{get_u32(bytes.data() + kHeaderBytes)} * kTriangleBytes) {
     triangles = parse_binary(path, bytes, get_u32(bytes.data() + kHeaderBytes));
   } else if (looks_like_ascii(bytes)) {
-    triangles = parse_ascii(path, std::move(bytes));
+    triangles = parse_ascii_stl(path, std::move(bytes));
   } else if (bytes.size() < kPreambleBytes) {
     throw IoError(path + ": " + std::to_string(bytes.size()) +
                   " bytes, too short for a binary STL (84-byte preamble) and not an ascii STL ('solid' ... 'facet')");

@@ -66,7 +66,7 @@ long long TextReader::integer(size_t i, std::string_view what) const {
   return *x;
 }
 
-Vec3 TextReader::point(size_t first, std::string_view context) const {
+Vec3 TextReader::point(size_t first, std::string_view context, bool allow_non_finite) const {
   Vec3 p;
   for (int k = 0; k < 3; ++k) {
     const std::string_view token = tokens_.at(first + k);
@@ -76,6 +76,7 @@ Vec3 TextReader::point(size_t first, std::string_view context) const {
            "'");
     p[k] = *x;
   }
+  if (allow_non_finite && !p.allFinite()) return p;
   if (const std::string problem = coordinate_problem(p.x(), p.y(), p.z()); !problem.empty())
     fail(std::string(context) + problem);
   return p;

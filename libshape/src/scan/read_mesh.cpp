@@ -15,7 +15,9 @@
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
+#include "ballast/shape/io/obj.h"
 #include "ballast/shape/io/off.h"
+#include "ballast/shape/io/stl.h"
 #include "ballast/shape/scan/read_point_cloud.h"
 
 namespace ballast::scan {
@@ -91,42 +93,55 @@ void normalise_ply_header(const std::string& path, std::string& bytes, std::vect
   }
 }
 
-// assimp 5.2 reads past the end of a truncated binary PLY (it crashes), so the body is checked against
-// the header first: every element's records are walked (list properties by their counts) and must fit
-// in the file; an ascii body must have a line per record.
-void check_ply_body(const std::string& path, const std::string& bytes) {
+// PLY, read here rather than by assimp (which reads past the end of a truncated binary body, and
+// aborts on face indices out of range): the header's elements and properties, then every record,
+// list counts included, checked against the bytes present before anything is allocated for it. The
+// "vertex" element gives x, y, z; the "face" element's list "vertex_indices" (or "vertex_index") the
+// polygons; other elements and properties are skipped. Any numeric type is read, in either byte order.
+io::PolygonMesh read_ply(const std::string& path, const std::string& bytes, std::vector<std::string>& warnings) {
   const size_t end = bytes.find("end_header\n");
   const size_t body = end + 11;
-  std::istringstream header(bytes.substr(0, end));
-  std::string line, format;
+  enum Type { Int8, Uint8, Int16, Uint16, Int32, Uint32, Float32, Float64 };
   struct Property {
-    int size = 0, count_size = 0;  // count_size > 0 for a list
+    std::string name;
+    Type type = Float32;
+    bool list = false;
+    Type count_type = Uint8;
   };
   struct Element {
     std::string name;
-    long long count = 0;
+    uint64_t count = 0;
     std::vector<Property> properties;
   };
-  std::vector<Element> elements;
-  auto type_size = [&](const std::string& t) {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    throw error(path, "PLY header: unknown property type '" + t + "'");
+  auto type_of = [&](const std::string& t) {
+    if (t == "char" || t == "int8") return Int8;
+    if (t == "uchar" || t == "uint8") return Uint8;
+    if (t == "short" || t == "int16") return Int16;
+    if (t == "ushort" || t == "uint16") return Uint16;
+    if (t == "int" || t == "int32") return Int32;
+    if (t == "uint" || t == "uint32") return Uint32;
+    if (t == "float" || t == "float32") return Float32;
+    if (t == "double" || t == "float64") return Float64;
+    throw error(path, "PLY header: unknown property type '" + t.substr(0, 40) + "'");
   };
+  constexpr int kSize[] = {1, 1, 2, 2, 4, 4, 4, 8};
+  std::istringstream header(bytes.substr(0, end));
+  std::string line, format;
+  std::vector<Element> elements;
   while (std::getline(header, line)) {
     std::istringstream words(line);
     std::string key;
     words >> key;
-    if (key == "format") words >> format;
-    else if (key == "element") {
+    if (key == "format") {
+      words >> format;
+    } else if (key == "element") {
       Element e;
-      words >> e.name >> e.count;
-      if (!words || e.count < 0) throw error(path, "PLY header: bad element line '" + line.substr(0, 80) + "'");
+      long long count = -1;
+      words >> e.name >> count;
+      if (!words || count < 0) throw error(path, "PLY header: bad element line '" + line.substr(0, 80) + "'");
       // Capped here, so that the sums and products below cannot overflow.
-      io::check_claimed_count(path, static_cast<uint64_t>(e.count), "'" + e.name + "' elements", 1,
-                              bytes.size() - body + 1);
+      io::check_claimed_count(path, static_cast<uint64_t>(count), "'" + e.name + "' elements", 0, 0);
+      e.count = static_cast<uint64_t>(count);
       elements.push_back(e);
     } else if (key == "property") {
       if (elements.empty()) throw error(path, "PLY header: property before any element");
@@ -136,13 +151,15 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
       if (type == "list") {
         std::string count_type, item_type;
         words >> count_type >> item_type;
-        if (count_type.find("float") != std::string::npos || count_type == "double")
+        prop.list = true;
+        prop.count_type = type_of(count_type);
+        prop.type = type_of(item_type);
+        if (prop.count_type == Float32 || prop.count_type == Float64)
           throw error(path, "PLY header: a list's count type is '" + count_type + "', expected an integer type");
-        prop.count_size = type_size(count_type);
-        prop.size = type_size(item_type);
       } else {
-        prop.size = type_size(type);
+        prop.type = type_of(type);
       }
+      words >> prop.name;
       elements.back().properties.push_back(prop);
     }
   }
@@ -151,66 +168,108 @@ void check_ply_body(const std::string& path, const std::string& bytes) {
     if (e.properties.size() > 1000)
       throw error(path, "PLY header: element '" + e.name + "' has " + std::to_string(e.properties.size()) +
                             " properties, expected at most 1000");
-  if (format == "ascii") {
-    long long records = 0;
-    for (const auto& e : elements) records += e.count;
-    long long lines = 0;
-    bool in_line = false;
-    for (size_t i = body; i < bytes.size(); ++i) {
-      const char c = bytes[i];
-      if (c == '\n' || c == '\r') {
-        lines += in_line;
-        in_line = false;
-      } else if (c != ' ' && c != '\t') {
-        in_line = true;
-      }
-    }
-    lines += in_line;
-    if (lines < records)
-      throw error(path, "truncated ascii PLY: the header announces " + std::to_string(records) + " records, the body has " +
-                            std::to_string(lines) + " lines");
-    return;
-  }
-  if (format != "binary_little_endian" && format != "binary_big_endian")
-    throw error(path, "PLY header: unknown format '" + format + "', expected ascii, binary_little_endian or binary_big_endian");
+  const bool ascii = format == "ascii";
+  if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
+    throw error(path, "PLY header: unknown format '" + format.substr(0, 40) +
+                          "', expected ascii, binary_little_endian or binary_big_endian");
   const bool big = format == "binary_big_endian";
-  auto read_count = [&](size_t at, int size) -> unsigned long long {
-    unsigned long long v = 0;
-    for (int k = 0; k < size; ++k) {
-      const unsigned char byte = static_cast<unsigned char>(bytes[at + (big ? k : size - 1 - k)]);
-      v = (v << 8) | byte;
-    }
-    return v;
-  };
+
+  // One value at a time, from the binary body or from the ascii body's tokens (records need not be
+  // one per line).
   size_t at = body;
-  for (const auto& e : elements) {
-    bool fixed = true;
-    size_t record = 0;
-    for (const auto& prop : e.properties) {
-      fixed = fixed && prop.count_size == 0;
-      record += prop.size;
+  auto truncated = [&](const Element& e, uint64_t r) {
+    return error(path, std::string("truncated ") + (ascii ? "ascii" : "binary") + " PLY: element '" + e.name +
+                           "' record " + std::to_string(r) + " of " + std::to_string(e.count) +
+                           " runs past the end of the file");
+  };
+  auto next_value = [&](Type t, const Element& e, uint64_t r) -> double {
+    if (ascii) {
+      while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+      size_t stop = at;
+      while (stop < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[stop]))) ++stop;
+      if (stop == at) throw truncated(e, r);
+      const std::string_view token(bytes.data() + at, stop - at);
+      at = stop;
+      const auto v = io::parse_double(token);
+      if (!v) throw error(path, "ascii PLY: element '" + e.name + "' record " + std::to_string(r) +
+                                    ": expected a number, got '" + std::string(token.substr(0, 40)) + "'");
+      return *v;
     }
-    if (fixed) {
-      if (static_cast<unsigned long long>(e.count) * record > bytes.size() - at)
-        throw error(path, "truncated binary PLY: element '" + e.name + "' needs " + std::to_string(e.count * record) +
-                              " bytes, " + std::to_string(bytes.size() - at) + " remain");
-      at += e.count * record;
-      continue;
+    const int n = kSize[t];
+    if (bytes.size() - at < static_cast<size_t>(n)) throw truncated(e, r);
+    unsigned char b[8];
+    for (int k = 0; k < n; ++k) b[k] = static_cast<unsigned char>(bytes[at + (big ? n - 1 - k : k)]);
+    at += static_cast<size_t>(n);
+    switch (t) {
+      case Int8: return static_cast<int8_t>(b[0]);
+      case Uint8: return b[0];
+      case Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
+      case Uint16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
+      case Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
+      case Uint32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
+      case Float32: { float v; std::memcpy(&v, b, 4); return v; }
+      case Float64: { double v; std::memcpy(&v, b, 8); return v; }
     }
-    for (long long r = 0; r < e.count; ++r)
-      for (const auto& prop : e.properties) {
-        if (prop.count_size == 0) {
-          at += prop.size;
-        } else {
-          // A count of at most 4 bytes times an item of at most 8: no overflow.
-          if (at + prop.count_size > bytes.size()) at = bytes.size() + 1;
-          else at += prop.count_size + std::min<unsigned long long>(read_count(at, prop.count_size), 1ull << 32) * prop.size;
+    return 0;
+  };
+
+  io::PolygonMesh mesh;
+  const Element* vertex_element = nullptr;
+  for (const Element& e : elements) {
+    const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+    int xyz[3] = {-1, -1, -1}, indices = -1;
+    for (size_t k = 0; k < e.properties.size(); ++k) {
+      const Property& prop = e.properties[k];
+      for (int c = 0; c < 3; ++c)
+        if (is_vertex && !prop.list && prop.name == std::string(1, "xyz"[c])) xyz[c] = static_cast<int>(k);
+      if (is_face && prop.list && (prop.name == "vertex_indices" || prop.name == "vertex_index"))
+        indices = static_cast<int>(k);
+    }
+    if (is_vertex) {
+      if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0)
+        throw error(path, "PLY header: element 'vertex' without the properties x, y and z");
+      vertex_element = &e;
+      // At most what the bytes can hold (a binary record of fixed size, or "0 0 0\n" in ascii).
+      mesh.vertices.reserve(io::reserve_for(e.count, ascii ? 6 : 12, bytes.size() - body));
+    }
+    if (is_face) mesh.faces.reserve(io::reserve_for(e.count, ascii ? 8 : 13, bytes.size() - body));
+    for (uint64_t r = 0; r < e.count; ++r) {
+      Vec3 p = Vec3::Zero();
+      std::vector<int>* face = nullptr;
+      for (size_t k = 0; k < e.properties.size(); ++k) {
+        const Property& prop = e.properties[k];
+        if (!prop.list) {
+          const double v = next_value(prop.type, e, r);
+          for (int c = 0; c < 3; ++c)
+            if (is_vertex && xyz[c] == static_cast<int>(k)) p[c] = v;
+          continue;
         }
-        if (at > bytes.size())
-          throw error(path, "truncated binary PLY: element '" + e.name + "' record " + std::to_string(r) + " of " +
-                                std::to_string(e.count) + " runs past the end of the file");
+        const double n = next_value(prop.count_type, e, r);
+        if (!(n >= 0 && n <= 1e6 && n == std::floor(n)))
+          throw error(path, "PLY: element '" + e.name + "' record " + std::to_string(r) + ": a list of " +
+                                io::exact_decimal(n) + " items, expected a count from 0 to 1000000");
+        const bool keep = static_cast<int>(k) == indices;
+        if (keep) face = &mesh.faces.emplace_back();
+        if (!ascii && bytes.size() - at < static_cast<size_t>(n) * kSize[prop.type]) throw truncated(e, r);
+        for (int item = 0; item < static_cast<int>(n); ++item) {
+          const double v = next_value(prop.type, e, r);
+          if (!keep) continue;
+          if (!(v >= 0 && v < static_cast<double>(mesh.vertices.size()) && v == std::floor(v)))
+            throw error(path, "PLY: face " + std::to_string(r) + " has vertex index " + io::exact_decimal(v) +
+                                  ", expected 0 to " + std::to_string(static_cast<long long>(mesh.vertices.size()) - 1) +
+                                  (vertex_element ? "" : " (no vertex element before the faces)"));
+          face->push_back(static_cast<int>(v));
+        }
       }
+      if (is_vertex) mesh.vertices.push_back(p);
+    }
   }
+  if (!vertex_element) throw error(path, "PLY header: no 'vertex' element, expected a mesh or a point cloud");
+  if (ascii) {
+    while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at]))) ++at;
+    if (at < bytes.size()) warnings.push_back("data after the last PLY record ignored");
+  }
+  return mesh;
 }
 
 // Binary STL read directly, welding as it goes: assimp's STL importer takes over a second per million
@@ -323,16 +382,40 @@ TriangleMesh read_xyz(const std::string& path, const std::string& bytes, std::ve
   return mesh;
 }
 
-// Polygons fan-triangulated. Non-finite vertices are refused by the reader, like every coordinate beyond
-// the range of io::kMaxCoordinate.
-TriangleMesh read_off_scan(const std::string& path) {
-  io::PolygonMesh off = io::read_off_mesh(path);
-  TriangleMesh mesh;
-  mesh.vertices = std::move(off.vertices);
-  for (const auto& face : off.faces)
-    for (size_t k = 1; k + 1 < face.size(); ++k) mesh.triangles.push_back({face[0], face[k], face[k + 1]});
-  if (mesh.triangles.empty() && mesh.vertices.empty()) throw error(path, "no vertices and no faces: expected a mesh");
-  return mesh;
+// The polygons fan-triangulated into result.mesh. Triangles with a non-finite corner (scanners write
+// NaN for lost points) or an index out of range are dropped and counted in a warning; a mesh without
+// triangles is read as the point cloud of its finite vertices.
+// Coordinates are rounded to float and kept in the file's order, as assimp read these formats: scan
+// noise is far above float's 7 digits, and the conversion sees the vertices it saw before (the kernel's
+// hull of ../shared/scans/ibois-stones/low_res_E22.ply fails its planarity check on the same points in
+// double precision or in another order: reported as a kernel issue).
+void polygons_to_scan(const std::string& path, io::PolygonMesh polygons, ReadResult& result) {
+  TriangleMesh& mesh = result.mesh;
+  mesh.vertices = std::move(polygons.vertices);
+  // Through a volatile float: GCC 12.2's SLP vectoriser at -O2 drops the double -> float -> double round
+  // trip of all but the last component (v.cast<float>().cast<double>() and a plain loop alike).
+  for (Vec3& v : mesh.vertices)
+    for (int c = 0; c < 3; ++c) {
+      volatile float rounded = static_cast<float>(v[c]);
+      v[c] = rounded;
+    }
+  const int n = static_cast<int>(mesh.vertices.size());
+  int bad = 0;
+  for (const auto& face : polygons.faces)
+    for (size_t k = 1; k + 1 < face.size(); ++k) {
+      const Triangle t{face[0], face[k], face[k + 1]};
+      bool ok = true;
+      for (int i : t) ok = ok && i >= 0 && i < n && mesh.vertices[i].allFinite();
+      if (ok) mesh.triangles.push_back(t);
+      else ++bad;
+    }
+  if (bad)
+    result.warnings.push_back(std::to_string(bad) + " triangles with NaN/infinite coordinates or bad indices dropped");
+  if (mesh.triangles.empty()) {
+    std::erase_if(mesh.vertices, [](const Vec3& v) { return !v.allFinite(); });
+    if (mesh.vertices.empty()) throw error(path, "no triangles and no points: expected a mesh or a point cloud");
+    result.warnings.push_back("no faces: treated as a point cloud of " + std::to_string(mesh.vertices.size()) + " points");
+  }
 }
 
 // Coordinates beyond io::kMaxCoordinate (in the file's units) are a corrupt or mis-scaled file: its
@@ -364,13 +447,19 @@ ReadResult read_any(const std::string& path) {
   ReadResult result;
   const std::string ext = lower_extension(path);
   result.format = ext;
+  // Our own readers for the formats of scans (assimp crashed or aborted on hostile STL and PLY files, and
+  // took 16 MB per OBJ); assimp only for the other formats it knows.
   if (ext == "pcd") {
     result.mesh = read_pcd(path, result.warnings);
     return result;
   }
   if (ext == "off") {
-    // Our OFF reader, not assimp's: it refuses out-of-range indices and lying counts, as `info` does.
-    result.mesh = read_off_scan(path);
+    // The OFF reader of `info`: the same files are refused (indices out of range, lying counts).
+    polygons_to_scan(path, io::read_off_mesh(path, io::NonFinite::Accept), result);
+    return result;
+  }
+  if (ext == "obj") {
+    polygons_to_scan(path, io::read_obj_mesh(path, io::NonFinite::Accept), result);
     return result;
   }
   std::string bytes = io::read_input_file(path);
@@ -379,7 +468,18 @@ ReadResult read_any(const std::string& path) {
     result.mesh = read_xyz(path, bytes, result.warnings);
     return result;
   }
-  if (ext == "stl" && !looks_like_ascii_stl(bytes)) {
+  if (ext == "stl" && looks_like_ascii_stl(bytes)) {
+    io::PolygonMesh polygons;
+    for (const io::StlTriangle& t : io::parse_ascii_stl(path, std::move(bytes), io::NonFinite::Accept)) {
+      const int base = static_cast<int>(polygons.vertices.size());
+      polygons.vertices.insert(polygons.vertices.end(), t.begin(), t.end());
+      polygons.faces.push_back({base, base + 1, base + 2});
+    }
+    if (polygons.faces.empty()) throw error(path, "no triangles: expected a mesh");
+    polygons_to_scan(path, std::move(polygons), result);
+    return result;
+  }
+  if (ext == "stl") {
     check_binary_stl(path, bytes, result.warnings);
     int bad = 0;
     result.mesh = read_binary_stl_welded(bytes, bad);
@@ -390,7 +490,8 @@ ReadResult read_any(const std::string& path) {
   }
   if (ext == "ply") {
     normalise_ply_header(path, bytes, result.warnings);
-    check_ply_body(path, bytes);
+    polygons_to_scan(path, read_ply(path, bytes, result.warnings), result);
+    return result;
   }
 
   Assimp::Importer importer;
@@ -402,43 +503,21 @@ ReadResult read_any(const std::string& path) {
       throw error(path, "unsupported file type '" + ext + "': expected a mesh (.stl .obj .ply .off, or another format assimp reads) or a point cloud (.pcd .xyz)");
     throw error(path, std::string("cannot read as ") + (ext.empty() ? "a mesh" : ext) + ": " + why);
   }
-  int bad = 0;
-  TriangleMesh& mesh = result.mesh;
-  std::vector<Vec3> points;  // vertices of meshes without faces
+  io::PolygonMesh polygons;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* am = scene->mMeshes[m];
-    const int base = static_cast<int>(mesh.vertices.size());
+    const int base = static_cast<int>(polygons.vertices.size());
     for (unsigned v = 0; v < am->mNumVertices; ++v)
-      mesh.vertices.emplace_back(am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z);
-    int triangles_here = 0;
+      polygons.vertices.emplace_back(am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z);
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices < 3) continue;
-      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
-        Triangle t{base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[k]),
-                   base + static_cast<int>(face.mIndices[k + 1])};
-        bool ok = true;
-        for (int i : t) ok = ok && i >= base && i < static_cast<int>(mesh.vertices.size()) && mesh.vertices[i].allFinite();
-        if (!ok) {
-          ++bad;
-          continue;
-        }
-        mesh.triangles.push_back(t);
-        ++triangles_here;
-      }
+      auto& out = polygons.faces.emplace_back();
+      // An index outside this mesh's vertices becomes -1: dropped and counted by polygons_to_scan.
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        out.push_back(face.mIndices[k] < am->mNumVertices ? base + static_cast<int>(face.mIndices[k]) : -1);
     }
-    if (triangles_here == 0)
-      for (unsigned v = 0; v < am->mNumVertices; ++v) points.push_back(mesh.vertices[base + v]);
   }
-  if (bad) result.warnings.push_back(std::to_string(bad) + " triangles with NaN/infinite coordinates or bad indices dropped");
-  if (mesh.triangles.empty()) {
-    // A point cloud (PLY without faces) or an empty mesh.
-    mesh.vertices.clear();
-    for (const Vec3& p : points)
-      if (p.allFinite()) mesh.vertices.push_back(p);
-    if (mesh.vertices.empty()) throw error(path, "no triangles and no points: expected a mesh or a point cloud");
-    result.warnings.push_back("no faces: treated as a point cloud of " + std::to_string(mesh.vertices.size()) + " points");
-  }
+  polygons_to_scan(path, std::move(polygons), result);
   return result;
 }
 

@@ -158,3 +158,25 @@ TEST_CASE("scan io: a FIFO or a device given as a scan is refused without blocki
     CHECK_THAT(read_error(dir.file(name)), Contains(name) && Contains("character device"));
   }
 }
+
+TEST_CASE("scan io: a binary PLY with a face index out of range is refused (assimp aborted on it)", "[io][scan]") {
+  // Found by fuzz_ply: assimp's triangulation hit ai_assert and aborted the process.
+  TempDir dir;
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  ply += binary_points({0, 0, 0, 1, 0, 0, 0, 1, 0});
+  ply += std::string(1, '\3') + le32(0) + le32(1) + le32(1803);
+  CHECK_THAT(read_error(dir.write("index.ply", ply)),
+             Contains("index.ply") && Contains("face 0 has vertex index 1803, expected 0 to 2"));
+  // A list count of 255 items where 12 bytes remain: a truncation, not a read past the end.
+  std::string cut = ply.substr(0, ply.size() - 13) + std::string(1, '\xff') + le32(0) + le32(1) + le32(2);
+  CHECK_THAT(read_error(dir.write("cut.ply", cut)), Contains("cut.ply") && Contains("truncated binary PLY"));
+}
+
+TEST_CASE("scan io: a malformed ascii STL scan is one error, not an assimp leak", "[io][scan]") {
+  // Found by fuzz_stl: assimp's ascii STL reader leaked on this line (LeakSanitizer).
+  TempDir dir;
+  const std::string stl = "solid t\n facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0  normal 0 -1 0\n"
+                          "   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n";
+  CHECK_THAT(read_error(dir.write("leak.stl", stl)), Contains("leak.stl:5") && Contains("expected 3 coordinates, got 5"));
+}

@@ -349,7 +349,8 @@ void read_generate(const fs::path& dir, Stage& st) {
   const json& cdb = need(check, "distance_before", file);
   const json& cda = need(check, "distance_after", file);
   std::vector<std::vector<std::string>> rows;
-  for (const auto& [k, v] : db.items()) {
+  for (const auto& item : db.items()) {
+    const std::string& k = item.key();  // not a structured binding: clang 14 cannot capture those
     auto at = [&](const json& o) { return o.contains(k) && o.at(k).is_number() ? fixed(o.at(k).get<double>(), 3) : "–"; };
     rows.push_back({html_escape(k), at(db), at(da), at(cdb), at(cda)});
   }

@@ -10,9 +10,12 @@
 
 #include "ballast/shape/convex_polyhedron.h"
 #include "ballast/shape/io/io_error.h"
+#include "ballast/shape/io/polygon_mesh.h"
 
 namespace ballast::io {
 
+// The mesh as the file has it (references checked in range); scan conversion reads OBJ scans with it.
+PolygonMesh read_obj_mesh(const std::string& path, NonFinite non_finite = NonFinite::Refuse);
 ConvexPolyhedron read_obj(const std::string& path);
 void write_obj(const ConvexPolyhedron& shape, const std::string& path);
 

@@ -8,20 +8,16 @@
 // Write: shortest round-trip decimals, so write + read gives bit-identical vertices.
 #pragma once
 #include <string>
-#include <vector>
 
 #include "ballast/shape/convex_polyhedron.h"
 #include "ballast/shape/io/io_error.h"
+#include "ballast/shape/io/polygon_mesh.h"
 
 namespace ballast::io {
 
-// A polygon mesh as the file has it: counts and vertex indices checked, nothing about its shape.
-// Scan conversion reads OFF scans (not convex) through this, so that both commands refuse the same files.
-struct PolygonMesh {
-  std::vector<Vec3> vertices;
-  std::vector<std::vector<int>> faces;
-};
-PolygonMesh read_off_mesh(const std::string& path);
+// The mesh as the file has it (counts and indices checked). Scan conversion reads OFF scans (not
+// convex) through this, so that `info` and `convert` refuse the same files.
+PolygonMesh read_off_mesh(const std::string& path, NonFinite non_finite = NonFinite::Refuse);
 
 ConvexPolyhedron read_off(const std::string& path);
 void write_off(const ConvexPolyhedron& shape, const std::string& path);

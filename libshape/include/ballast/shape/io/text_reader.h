@@ -41,9 +41,9 @@ class TextReader {
   // Token i as a finite double / an integer; `what` names it in the error ("x coordinate").
   double number(size_t i, std::string_view what) const;
   long long integer(size_t i, std::string_view what) const;
-  // Tokens first, first+1, first+2 as a point: finite and within +-kMaxCoordinate (input_file.h).
-  // `context` prefixes the error ("triangle 12: ").
-  Vec3 point(size_t first, std::string_view context = {}) const;
+  // Tokens first, first+1, first+2 as a point: finite (unless allow_non_finite) and within
+  // +-kMaxCoordinate (input_file.h). `context` prefixes the error ("triangle 12: ").
+  Vec3 point(size_t first, std::string_view context = {}, bool allow_non_finite = false) const;
 
  private:
   std::string path_;

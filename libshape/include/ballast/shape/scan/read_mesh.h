@@ -1,11 +1,14 @@
-// Reading a scan file: meshes through assimp (STL ascii, OBJ, PLY ascii/binary with extra
-// properties and elements, OFF, and whatever else assimp knows), point clouds through PCL (PCD, PLY
-// without faces; see read_point_cloud.h) and XYZ text here. Known defects are repaired before assimp
-// sees the bytes, each with a warning: a binary STL whose header lies about its triangle count (the
-// size decides), PLY headers with CR-only or CRLF line ends. Triangles with NaN or infinite
-// coordinates are dropped with a warning. Polygons are fan-triangulated. Binary STL is parsed here
-// directly and welded on the fly (assimp needs over a second per million triangles for it; `welded`
-// says so); other formats are not welded yet (see repair_mesh.h). Every error is an io::IoError that names the file and what was expected.
+// Reading a scan file. Meshes: STL (binary parsed and welded on the fly, ascii through io::parse_ascii_stl),
+// OBJ and OFF through the shape readers' mesh functions (io::read_obj_mesh, io::read_off_mesh: the same
+// files are refused as by `ballast info`), PLY ascii/binary with extra properties and elements parsed
+// here; assimp only for the other formats it knows (.3ds .dae .gltf .glb .fbx). Point clouds: PCD
+// through PCL after our own check (pcd_header.h), PLY without faces, XYZ text here. Every count a file
+// announces is checked against its bytes before anything is allocated, and coordinates must lie within
+// +-io::kMaxCoordinate (docs/formats.md). Known defects are repaired, each with a warning: a binary STL
+// whose header lies about its triangle count (the size decides), PLY headers with CR-only or CRLF line
+// ends. Triangles with NaN or infinite coordinates are dropped with a warning. Polygons are
+// fan-triangulated. Only binary STL comes welded (`welded`); see repair_mesh.h. Every error is an
+// io::IoError that names the file and what was expected.
 #pragma once
 #include <string>
 #include <vector>

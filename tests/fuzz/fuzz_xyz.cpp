@@ -1,0 +1,9 @@
+// XYZ text point clouds ("x y z [nx ny nz]" per line, comma or semicolon separated too): the scan reader.
+#include "ballast/shape/scan/read_mesh.h"
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string path = ballast::fuzz::as_file(data, size, "xyz");
+  ballast::fuzz::only_io_errors([&] { ballast::scan::read_scan_file(path); });
+  return 0;
+}

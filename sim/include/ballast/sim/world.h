@@ -9,12 +9,14 @@
 #include "ballast/sim/body.h"
 #include "ballast/sim/contact.h"
 #include "ballast/sim/material.h"
+#include "ballast/sim/mechanisms/contact_model.h"
 
 namespace ballast::sim {
 
 // Running energy account (J). Stored energies are values now; the others accumulate from the start.
-// Balance: kinetic + potential + normal + shear + damped + friction - work_driven - work_gravity_ref
-// stays constant up to the integration error; `residual()` is the drift relative to the largest term.
+// Balance: kinetic + potential + normal + shear + rolling + damped + friction + plastic + removed
+// - work_driven - placed stays constant up to the integration error; `residual()` is the drift
+// relative to the largest term.
 struct EnergyLedger {
   double kinetic_J = 0.0;         // translational + rotational, dynamic bodies
   double potential_J = 0.0;       // gravity, -m g·x summed (reference: the origin)
@@ -24,10 +26,17 @@ struct EnergyLedger {
   double friction_J = 0.0;        // dissipated by Coulomb sliding, cumulative
   double driven_work_J = 0.0;     // done on the bodies by driven bodies, cumulative
   double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
+  double plastic_J = 0.0;         // dissipated by a plastic normal law, cumulative
+  double rolling_elastic_J = 0.0; // stored by rolling resistance in current contacts
+  // Energy given to contacts found already overlapping (placed or broken into each other, or a first
+  // step's penetration: k_v V² / 2A), cumulative: it enters the balance like work put in, so that a
+  // pack placed with overlaps does not count as energy created.
+  double placed_J = 0.0;
   double initial_total_J = 0.0;   // total at step 0
   double potential_max_J = -std::numeric_limits<double>::infinity();  // highest potential seen (bodies added later raise it)
   double total() const {
-    return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J;
+    return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J +
+           plastic_J + rolling_elastic_J - placed_J;
   }
   double residual() const;
 };
@@ -35,6 +44,8 @@ struct EnergyLedger {
 class World {
  public:
   MaterialTable materials;
+  // The contact model (normal law, rolling resistance) every contact of this world uses.
+  ContactModel contact_model = ContactModel::elastic();
   std::vector<Body> bodies;
   std::vector<Placement> placements;  // parallel to bodies
   std::vector<Contact> contacts;      // candidate pairs, sorted by (a, b)
@@ -49,6 +60,9 @@ class World {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  // The next step checks the critical time step whatever the step count (set after a break: small
+  // fragments in deep contacts are much stiffer for their mass than their parent).
+  bool time_step_check_pending = false;
   EnergyLedger energy;
   // Bumped whenever bodies are added, removed or replaced: the broad phase rebuilds, and every
   // contact keyed on a body that no longer exists is dropped.

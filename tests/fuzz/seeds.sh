@@ -6,6 +6,7 @@
 set -euo pipefail
 ballast=$1
 out=$2
+root=$(cd "$(dirname "$0")/../.." && pwd)
 work=$out/.inputs
 rm -rf "$out"
 mkdir -p "$work"
@@ -42,6 +43,52 @@ packed = bytes([31]) + raw[:32] + bytes([15]) + raw[32:]
 sys.stdout.buffer.write(struct.pack("<II", len(packed), len(raw)) + packed)'
 } > cloud_compressed.pcd
 
+# The simulator's readers. A scene whose body is the cube the scene target leaves beside it; its
+# checkpoint without the trailing checksum (fuzz_checkpoint appends it); configs and recordings with
+# the leading byte that picks the reader (0: Hummel config / recording, 1: crush-test config / PSD).
+cat > scene.toml <<'EOT'
+[engine]
+damping = 0.3
+threads = 1
+gravity = [0.0, 0.0, -9.81]
+[run]
+steps = 20
+[output]
+probe_every = 10
+vtk_every = 0
+[[material]]
+name = "rock"
+kv = 2e9
+ks = 2e5
+[[material]]
+name = "steel"
+kv = 2e9
+ks = 2e5
+crushable = false
+[[walls]]
+type = "plane"
+material = "steel"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+size = 0.1
+[[bodies]]
+file = "cube.off"
+material = "rock"
+velocity = [0.0, 0.0, -0.1]
+lattice_spacing = 0.02
+lattice_origin = [0.0, 0.0, 0.012]
+lattice_columns = [1, 1]
+EOT
+sed -e 's/"cube.off"/"gen\/rocks.shapes.json"/' -e 's/^lattice_spacing = .*/lattice_spacing = 0.06/' -e 's/^lattice_origin = .*/lattice_origin = [0.0, 0.0, 0.04]/' scene.toml > scene_gen.toml
+"$ballast" simulate scene_gen.toml --out run --quiet > /dev/null
+head -c -8 run/checkpoint.bin > checkpoint.cut
+{ printf '\0'; cat "$root/sim/scenes/yade-peer-hummel.toml"; } > hummel.cfg
+{ printf '\0'; printf '[hummel]\npeak_forces_N = [30e3, 60e3]\nseed = 4\nhold_s = 0.01\n'; } > hummel_small.cfg
+{ printf '\1'; printf '[crush_test]\n'; } > crush.cfg
+{ printf '\0'; printf '# press export\ntime [s];Displacement (mm);Force kN\n0;0,0;0,0\n1;1,5;2,5\n2;3,0;9,0\n3;4,0;20,0\n4;3,5;8,0\n5;3,0;0,5\n'; } > rec_semicolon.csv
+{ printf '\0'; printf 'time_s,displacement_mm,force_N,phase\n0,0,0,load\n1,1,100,load\n2,2,400,load\n3,2.5,900,load\n4,2.2,300,unload\n5,2.0,10,unload\n'; } > rec_phase.csv
+{ printf '\1'; printf 'sieve_mm,passing_before_percent,passing_after_percent\n63,100,100\n50,80,85\n40,30,40\n31.5,5,12\n22.4,0,3\n'; } > psd.csv
+
 seed() {  # seed TARGET FILE...
   local target=$1; shift
   mkdir -p "$out/$target"
@@ -55,4 +102,8 @@ seed pcd cloud_ascii.pcd cloud_binary.pcd cloud_compressed.pcd
 seed xyz cloud.xyz
 seed shape_set cube.shapes.json cube_mm.shapes.json gen/rocks.shapes.json
 seed yade_text pack.txt
+seed scene scene.toml scene_gen.toml
+seed checkpoint checkpoint.cut
+seed hummel_config hummel.cfg hummel_small.cfg crush.cfg
+seed recording rec_semicolon.csv rec_phase.csv psd.csv
 rm -rf "$work"

@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+#include "ballast/shape/io/input_file.h"
+#include "ballast/shape/io/io_error.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
@@ -54,8 +56,13 @@ std::vector<Line> data_lines(const std::string& path) {
   if (!fs::is_regular_file(st)) throw InputError(path + ": not a regular file (expected a CSV recording)");
   if (fs::file_size(path, ec) > kMaxRecordingBytes)
     throw InputError(path + ": larger than 512 MB; expected a recording of a compression test (CSV)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
+  std::string bytes;
+  try {
+    bytes = io::read_input_file(path);  // refuses a file swapped for a FIFO or grown past the limit meanwhile
+  } catch (const io::IoError& e) {
+    throw InputError(e.what());
+  }
+  std::istringstream in(bytes);
   std::vector<Line> out;
   std::string text;
   int n = 0;

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "ballast/shape/io/input_file.h"
+#include "ballast/shape/io/io_error.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim::config {
@@ -35,6 +37,12 @@ bool as_double(const toml::node& n, double& v) {
     return true;
   }
   return false;
+}
+
+std::string num(double x) {
+  std::ostringstream o;
+  o << x;
+  return o.str();
 }
 
 }  // namespace
@@ -101,7 +109,8 @@ std::string CheckedTable::required_text(const std::string& key, nlohmann::json& 
   return text(key, "", echo);
 }
 
-Vec3 CheckedTable::vec3(const std::string& key, const Vec3& fallback, nlohmann::json& echo, const std::string& unit) {
+Vec3 CheckedTable::vec3(const std::string& key, const Vec3& fallback, nlohmann::json& echo, const std::string& unit,
+                        double max_norm) {
   const toml::node* n = node(key);
   Vec3 v = fallback;
   if (n) {
@@ -110,6 +119,7 @@ Vec3 CheckedTable::vec3(const std::string& key, const Vec3& fallback, nlohmann::
     for (int i = 0; i < 3; ++i)
       if (!as_double(*a->get(i), v(i))) fail(n, key, "expected three numbers [x, y, z] in " + unit);
     if (!v.allFinite()) fail(n, key, "expected finite numbers");
+    if (!(v.norm() <= max_norm)) fail(n, key, "expected a length of at most " + num(max_norm) + " " + unit);
   }
   echo[key] = {v.x(), v.y(), v.z()};
   return v;
@@ -144,8 +154,16 @@ toml::table parse_toml_file(const std::string& path) {
   const auto st = fs::status(path, ec);
   if (ec || !fs::exists(st)) throw InputError(path + ": no such file");
   if (!fs::is_regular_file(st)) throw InputError(path + ": not a regular file (expected a TOML file)");
+  // Read through the library's input helper: its size limit, and a file swapped for a FIFO after the
+  // check above is refused instead of blocking.
+  std::string text;
   try {
-    return toml::parse_file(path);
+    text = io::read_input_file(path);
+  } catch (const io::IoError& e) {
+    throw InputError(e.what());
+  }
+  try {
+    return toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream m;
     m << path << ":" << e.source().begin.line << ": " << e.description();

@@ -21,6 +21,14 @@ using config::subtable;
 using config::tables_of;
 using Table = CheckedTable;
 
+// Caps on the scene's vectors. Faster, stronger or farther than any ballast test by orders of magnitude,
+// and small enough that kinetic and potential energies stay finite: 1e300 m/s is refused here instead
+// of filling probes.csv with inf.
+constexpr double kMaxGravity_m_s2 = 1e4;      // 1000 g
+constexpr double kMaxSpeed_m_s = 1e4;
+constexpr double kMaxAngularSpeed_rad_s = 1e6;
+constexpr double kMaxPosition_m = 1e6;
+
 BodyKind kind_of(const std::string& s) {
   return s == "driven" ? BodyKind::driven : s == "fixed" ? BodyKind::fixed : BodyKind::dynamic;
 }
@@ -55,7 +63,7 @@ int add_bodies_from_file(World& world, const std::string& file, int material, Bo
 config::Schema engine_schema(EngineSettings& s, std::optional<double>& dt, std::string& on_unstable) {
   using config::Range;
   config::Schema c("engine");
-  c.vec3("gravity", &s.gravity_m_s2, "m/s^2", "gravity")
+  c.vec3("gravity", &s.gravity_m_s2, "m/s^2", "gravity", kMaxGravity_m_s2)
       .number("damping", &s.damping, "1", "Cundall non-viscous damping: each force and torque component scaled by (1 - damping sign(F v))",
               Range::fraction())
       .optional_number("dt", &dt, "s", "time step; refused above the a-priori critical step (unset: dt_safety x that step)",
@@ -68,6 +76,9 @@ config::Schema engine_schema(EngineSettings& s, std::optional<double>& dt, std::
               {1.0, 1e3})
       .number("verlet_margin", &s.verlet_margin_rel, "1", "Verlet margin of the broad phase, a fraction of the smallest r_eq", {0.0, 2.0, true, false})
       .number("blowup_factor", &s.blowup_factor, "1", "stop when the kinetic energy exceeds this multiple of the energy put in", Range::positive())
+      .number("max_energy_residual", &s.max_energy_residual, "1",
+              "stop when the energy balance residual exceeds this fraction of the ledger's largest term (0: unchecked)",
+              Range::non_negative())
       .integer("threads", &s.threads, "OpenMP threads, 0 = all cores; results are identical for any count", 0, 1024);
   return c;
 }
@@ -212,7 +223,7 @@ Scene read_scene(const std::string& path) {
           facets.insert(facets.end(), cap.begin(), cap.end());
         }
       } else if (type == "plane") {
-        const Vec3 p = t.vec3("point", Vec3::Zero(), e, "m"), n = t.vec3("normal", Vec3::UnitZ(), e, "unit vector");
+        const Vec3 p = t.vec3("point", Vec3::Zero(), e, "m", kMaxPosition_m), n = t.vec3("normal", Vec3::UnitZ(), e, "unit vector");
         if (!(n.norm() > 0.0)) t.fail(t.node("normal"), "normal", "expected a non-zero vector");
         facets = square_facets(p, n, t.positive("size", 1.0, e, "m"));
       } else {
@@ -240,9 +251,9 @@ Scene read_scene(const std::string& path) {
     const std::string file = resolve(t.required_text("file", e));
     const int mat = material_of(t, e);
     const BodyKind kind = kind_of(t.text("kind", "dynamic", e, {"dynamic", "driven", "fixed"}));
-    const Vec3 tr = t.vec3("translate", Vec3::Zero(), e, "m");
-    const Vec3 v = t.vec3("velocity", Vec3::Zero(), e, "m/s");
-    const Vec3 om = t.vec3("angular_velocity", Vec3::Zero(), e, "rad/s");
+    const Vec3 tr = t.vec3("translate", Vec3::Zero(), e, "m", kMaxPosition_m);
+    const Vec3 v = t.vec3("velocity", Vec3::Zero(), e, "m/s", kMaxSpeed_m_s);
+    const Vec3 om = t.vec3("angular_velocity", Vec3::Zero(), e, "rad/s", kMaxAngularSpeed_rad_s);
     // Optional lattice: the k-th shape's centroid goes to origin + spacing (i, j, l), filling rows of
     // `columns` = [nx, ny] first (shape files hold rocks at arbitrary places, e.g. all at the origin).
     const bool lattice = t.raw().get("lattice_spacing") != nullptr;
@@ -251,7 +262,7 @@ Scene read_scene(const std::string& path) {
     std::int64_t nx = 1, ny = 1;
     if (lattice) {
       spacing = t.positive("lattice_spacing", 0.0, e, "m");
-      origin = t.vec3("lattice_origin", Vec3::Zero(), e, "m");
+      origin = t.vec3("lattice_origin", Vec3::Zero(), e, "m", kMaxPosition_m);
       const toml::node* n = t.node("lattice_columns");
       const toml::array* a = n ? n->as_array() : nullptr;
       if (!a || a->size() != 2 || !a->get(0)->is_integer() || !a->get(1)->is_integer() ||

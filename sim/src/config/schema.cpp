@@ -203,7 +203,7 @@ Schema& Schema::numbers(const std::string& key, std::vector<double>* field, cons
   return *this;
 }
 
-Schema& Schema::vec3(const std::string& key, Vec3* field, const std::string& unit, const std::string& doc) {
+Schema& Schema::vec3(const std::string& key, Vec3* field, const std::string& unit, const std::string& doc, double max_norm) {
   Key k{key, "[x, y, z]", unit, doc, {}, false, true, {}, {}, {}, {}};
   k.read = [=](CheckedTable& t, const toml::node* n) {
     const toml::array* a = n->as_array();
@@ -214,6 +214,7 @@ Schema& Schema::vec3(const std::string& key, Vec3* field, const std::string& uni
       v(i) = number_of(*a->get(i), ok);
       if (!ok || !std::isfinite(v(i))) t.fail(n, key, "expected three finite numbers [x, y, z] in " + unit);
     }
+    if (!(v.norm() <= max_norm)) t.fail(n, key, "expected a length of at most " + num(max_norm) + " " + unit);
     *field = v;
   };
   k.echo = [=] { return nlohmann::json{field->x(), field->y(), field->z()}; };

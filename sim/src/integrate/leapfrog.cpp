@@ -98,6 +98,29 @@ class LeapFrog final : public Stage {
       }
     }
     const auto& e = w.energy;
+    for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.rolling_elastic_J,
+                     e.damping_J, e.friction_J, e.plastic_J, e.driven_work_J, e.removed_J, e.placed_J})
+      if (!std::isfinite(x)) {
+        std::ostringstream m;
+        m << "step " << w.step << ": the energy ledger is not finite (kinetic " << e.kinetic_J
+          << " J, gravity potential " << e.potential_J << " J): speeds or forces beyond what a double holds";
+        throw RunError(m.str());
+      }
+    // Drift of the balance, relative to its largest term; below a floor of 1e-9 J per kg (as the
+    // blow-up guard) the terms are round-off and their ratio means nothing.
+    const double bound = sim.settings().max_energy_residual;
+    if (bound > 0.0 && w.step > 0) {
+      const double drift = e.total() - e.initial_total_J;
+      const double scale = std::abs(e.residual()) > 0.0 ? std::abs(drift / e.residual()) : 0.0;
+      if (std::abs(drift) > 1e-9 * std::max(1.0, w.dynamic_mass_kg()) && std::abs(e.residual()) > bound) {
+        std::ostringstream m;
+        m.precision(3);
+        m << "step " << w.step << ": the energy balance residual " << e.residual() << " of the largest term (" << scale
+          << " J) exceeds max_energy_residual " << bound
+          << ": energy was created or lost (a rock through a wall, a time step too large?)";
+        throw RunError(m.str());
+      }
+    }
     // What could have become kinetic energy: the initial energy, the potential released since the
     // highest state seen (bodies added later raise it), work put in, energy stored or set free. The
     // elastic terms count by magnitude: overlaps present at the start store energy the ledger never

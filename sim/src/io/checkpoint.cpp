@@ -63,9 +63,11 @@ class In {
     p_ += n;
     return s;
   }
-  std::uint64_t count(std::uint64_t max) {
+  // A count of elements of at least `bytes_each` bytes each: checked against the bytes left before the
+  // caller allocates for it, so a damaged count cannot reserve gigabytes.
+  std::uint64_t count(std::uint64_t max, std::uint64_t bytes_each = 1) {
     const auto n = pod<std::uint64_t>();
-    if (n > max) bad("implausible count " + std::to_string(n));
+    if (n > max || n > (b_.size() - p_) / bytes_each) bad("implausible count " + std::to_string(n));
     return n;
   }
   [[noreturn]] void bad(const std::string& what) const {
@@ -76,7 +78,7 @@ class In {
 
  private:
   void need(std::uint64_t n) const {
-    if (p_ + n > b_.size()) bad("truncated");
+    if (n > b_.size() - p_) bad("truncated");
   }
   const std::string& b_;
   std::string path_;
@@ -256,11 +258,11 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   const auto ns = in.count(1ull << 32);
   std::vector<std::shared_ptr<const Shape>> shapes;
   for (std::uint64_t i = 0; i < ns; ++i) {
-    std::vector<Vec3> v(in.count(1 << 24));
+    std::vector<Vec3> v(in.count(1 << 24, sizeof(Vec3)));
     for (auto& x : v) x = in.vec();
-    std::vector<int> start(in.count(1 << 24));
+    std::vector<int> start(in.count(1 << 24, 4));
     for (auto& x : start) x = in.pod<std::int32_t>();
-    std::vector<int> idx(in.count(1 << 26));
+    std::vector<int> idx(in.count(1 << 26, 4));
     for (auto& x : idx) x = in.pod<std::int32_t>();
     std::vector<std::vector<int>> faces;
     for (size_t f = 0; f + 1 < start.size(); ++f) {

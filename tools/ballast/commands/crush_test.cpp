@@ -19,7 +19,7 @@ int run(Args& args) {
   const auto config = args.value("config");
   const auto shapes = args.value("shapes");
   const long index = args.integer("index", 0);
-  const long seed = args.integer("seed", 1);
+  const std::uint64_t seed = args.seed("seed", 1);
   const auto speed = args.value("speed");
   const auto max_displacement = args.value("max-displacement");
   const auto max_force = args.value("max-force");
@@ -34,8 +34,10 @@ int run(Args& args) {
   args.finish();
   if (!args.positionals().empty()) throw CliError("unexpected argument '" + args.positionals()[0] + "' (see --help)");
   if (out.empty()) throw CliError("--out DIR is required");
-  io::check_output_dir(out);
-  if (seed < 0) throw CliError("--seed: expected a non-negative integer");
+  // Checked before any work (an existing file is exit 2); the outputs appear together at the end.
+  io::OutputSet outputs(out);
+  if (config) outputs.protect({*config});
+  if (shapes) outputs.protect({*shapes});
   if (config) sim::read_crush_test_config(*config, s);
   // Options override the config.
   if (speed) s.plate_speed_m_s = parse_number(*speed, "--speed");
@@ -56,7 +58,7 @@ int run(Args& args) {
     s.rock.kv_N_m3 = s.steel.kv_N_m3 = k;
   }
   if (damping) s.damping = parse_number(*damping, "--damping");
-  s.mechanisms.strength_seed = static_cast<std::uint64_t>(seed);
+  s.mechanisms.strength_seed = seed;
   sim::validate(s);
   ConvexPolyhedron rock;
   std::string source;
@@ -77,11 +79,12 @@ int run(Args& args) {
   std::unique_ptr<output::VtkFrames> frames;
   sim::Observers observers;
   if (vtk) {
-    frames = std::make_unique<output::VtkFrames>(out + "/vtk", 0);
+    frames = std::make_unique<output::VtkFrames>(outputs.stage() + "/vtk", 0);
     observers.push_back(frames.get());
   }
   const sim::CrushTestResult r = sim::run_crush_test(rock, s, observers);
-  output::write_crush_test_outputs(out, s, r, source, plot);
+  output::write_crush_test_outputs(outputs.stage(), s, r, source, plot);
+  outputs.commit();
   std::printf("%s: rock %s\n", out.c_str(), source.c_str());
   std::printf("peak force %.3f kN, %d breaks, %d fragments, %lld steps in %.2f s\n", 1e-3 * r.test.peak_force_N,
               static_cast<int>(r.test.breaks.size()), r.fragments_final, static_cast<long long>(r.test.steps), r.test.wall_s);

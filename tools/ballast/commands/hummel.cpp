@@ -69,8 +69,10 @@ struct Source {
 };
 
 // Fills (or reads) the pack for one seed into DIR and loads it to every peak force.
-sim::HummelRun fill_and_load(const Source& src, sim::HummelSettings s, std::uint64_t seed, const std::string& dir, bool in_series,
-                             bool vtk, io::ShapeSet* pack_out) {
+// `dir` is where the files go (inside the output set's staging folder), `shown` the folder the user
+// will find them in.
+sim::HummelRun fill_and_load(const Source& src, sim::HummelSettings s, std::uint64_t seed, const std::string& dir,
+                             const std::string& shown, bool in_series, bool vtk, io::ShapeSet* pack_out) {
   s.seed = seed;
   nlohmann::json fill;
   io::ShapeSet pack;
@@ -93,8 +95,8 @@ sim::HummelRun fill_and_load(const Source& src, sim::HummelSettings s, std::uint
     fill["shapes"] = src.shapes ? *src.shapes : "generated 22/32 mm equant rocks, seed " + std::to_string(seed);
     fill["pack_files"] = {"pack.shapes.json", "pack.txt"};
     output::write_hummel_pack(dir, pack);
-    std::printf("%s: filled %d rocks in %d rounds (%.1f s); pack in %s/pack.shapes.json\n", dir.c_str(),
-                fill["rocks_in_sample"].get<int>(), fill["rounds"].get<int>(), fill["wall_s"].get<double>(), dir.c_str());
+    std::printf("%s: filled %d rocks in %d rounds (%.1f s); pack in %s/pack.shapes.json\n", shown.c_str(),
+                fill["rocks_in_sample"].get<int>(), fill["rounds"].get<int>(), fill["wall_s"].get<double>(), shown.c_str());
   }
   sim::HummelRun run;
   run.dir = dir;
@@ -122,8 +124,8 @@ int run(Args& args) {
   src.pack_file = args.value("pack");
   const auto peaks = args.value("peak-force");
   const std::string out = args.value_or("out", "");
-  const auto seed_text = args.value("seed");
-  const long seed = seed_text ? parse_integer(*seed_text, "--seed") : -1;
+  const bool seed_given = args.value("seed").has_value();
+  const std::uint64_t seed = args.seed("seed", 0);
   const auto seeds_text = args.value("seeds");
   src.count = args.integer("count", 150);
   const auto speed = args.value("speed");
@@ -133,14 +135,18 @@ int run(Args& args) {
   args.finish();
   if (!args.positionals().empty()) throw CliError("unexpected argument '" + args.positionals()[0] + "' (see --help)");
   if (out.empty()) throw CliError("--out DIR is required");
-  io::check_output_dir(out);
-  if (seed_text && seed < 0) throw CliError("--seed: expected a non-negative integer");
+  // Checked before the fill (an existing file is exit 2); every output of the run or the series is
+  // staged and appears together at the end, or not at all.
+  io::OutputSet outputs(out);
+  const std::string stage = outputs.stage();
+  for (const auto& in : {config, src.shapes, src.pack_file})
+    if (in) outputs.protect({*in});
   if (src.count < 1 || src.count > 100000) throw CliError("--count: expected a number of rocks from 1 to 100000");
   if (src.shapes && src.pack_file) throw CliError("give --shapes (to fill the tube) or --pack (an already filled pack), not both");
   if (config) sim::read_hummel_config(*config, s);
-  std::vector<std::uint64_t> seeds{seed_text ? static_cast<std::uint64_t>(seed) : s.seed};
+  std::vector<std::uint64_t> seeds{seed_given ? seed : s.seed};
   if (seeds_text) {
-    if (seed_text) throw CliError("give --seed (one pack) or --seeds (a series), not both");
+    if (seed_given) throw CliError("give --seed (one pack) or --seeds (a series), not both");
     if (src.pack_file) throw CliError("--seeds fills one pack per seed; it cannot be used with --pack");
     seeds = parse_seeds(*seeds_text);
   }
@@ -152,7 +158,8 @@ int run(Args& args) {
   s.seed = seeds.front();
   sim::validate(s);
   if (seeds.size() == 1) {
-    fill_and_load(src, s, seeds.front(), out, false, vtk, nullptr);
+    fill_and_load(src, s, seeds.front(), stage, out, false, vtk, nullptr);
+    outputs.commit();
     std::printf("report: %s/report.html\n", out.c_str());
     return 0;
   }
@@ -160,7 +167,8 @@ int run(Args& args) {
   io::ShapeSet first_pack;
   for (std::uint64_t k : seeds) {
     std::printf("seed %llu:\n", static_cast<unsigned long long>(k));
-    runs.push_back(fill_and_load(src, s, k, out + "/seed_" + std::to_string(k), true, vtk, runs.empty() ? &first_pack : nullptr));
+    const std::string sub = "/seed_" + std::to_string(k);
+    runs.push_back(fill_and_load(src, s, k, stage + sub, out + sub, true, vtk, runs.empty() ? &first_pack : nullptr));
     runs.back().dir = "seed_" + std::to_string(k);
   }
   std::optional<sim::HummelRun> check;
@@ -171,9 +179,9 @@ int run(Args& args) {
     const std::string sub = "seed_" + std::to_string(seeds.front()) + "_half_speed";
     std::printf("seed %llu at half speed (%g m/s):\n", static_cast<unsigned long long>(seeds.front()), half.plate_speed_m_s);
     check = sim::HummelRun{};
-    output::HummelRecorder recorder(out + "/" + sub, half.peak_forces_N, vtk);
+    output::HummelRecorder recorder(stage + "/" + sub, half.peak_forces_N, vtk);
     check->result = sim::run_hummel(first_pack, half, {&recorder});
-    output::write_hummel_outputs(out + "/" + sub, half, {{"pack_file", runs.front().dir + "/pack.shapes.json"}}, check->result, &recorder);
+    output::write_hummel_outputs(stage + "/" + sub, half, {{"pack_file", runs.front().dir + "/pack.shapes.json"}}, check->result, &recorder);
     check->dir = sub;
     check->seed = seeds.front();
     check->plate_speed_m_s = half.plate_speed_m_s;
@@ -181,7 +189,8 @@ int run(Args& args) {
   }
   const sim::CurveComparison cmp;
   const nlohmann::json comparison = sim::compare_hummel_series(runs, check ? &*check : nullptr, s, cmp);
-  const nlohmann::json sum = output::write_hummel_series(out, runs, check ? &*check : nullptr, s, cmp, comparison);
+  const nlohmann::json sum = output::write_hummel_series(stage, runs, check ? &*check : nullptr, s, cmp, comparison);
+  outputs.commit();
   for (const auto& p : sum["peaks"]) {
     std::printf("peak %.1f kN over %zu seeds: max displacement %.2f +- %.2f mm, permanent %.2f +- %.2f mm, breaks %.1f +- %.1f;"
                 " RMS force difference between seeds %.2f kN",

@@ -3,6 +3,7 @@
 // "<file>:<line>: <table>.<key>: <what was expected>". Every config of the simulator (scene files,
 // `hummel --config`, `crush-test --config`, calibration configs) reads its tables through this.
 #pragma once
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -30,7 +31,10 @@ class CheckedTable {
   std::string text(const std::string& key, const std::string& fallback, nlohmann::json& echo,
                    const std::set<std::string>& allowed = {});
   std::string required_text(const std::string& key, nlohmann::json& echo);
-  Vec3 vec3(const std::string& key, const Vec3& fallback, nlohmann::json& echo, const std::string& unit);
+  // `max_norm`: the largest length the vector may have (a cap on speeds and positions: a value beyond it
+  // is a typo or a hostile file, and would overflow the energy ledger).
+  Vec3 vec3(const std::string& key, const Vec3& fallback, nlohmann::json& echo, const std::string& unit,
+            double max_norm = std::numeric_limits<double>::infinity());
   std::vector<double> numbers(const std::string& key, const std::vector<double>& fallback, nlohmann::json& echo,
                               const std::string& unit);
   // Every key of the table was read; otherwise "unknown key (see <docs>)".

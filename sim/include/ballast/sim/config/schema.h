@@ -49,7 +49,8 @@ class Schema {
   Schema& choice(const std::string& key, std::string* field, const std::vector<std::string>& allowed, const std::string& doc);
   Schema& numbers(const std::string& key, std::vector<double>* field, const std::string& unit, const std::string& doc,
                   Range r = {});
-  Schema& vec3(const std::string& key, Vec3* field, const std::string& unit, const std::string& doc);
+  Schema& vec3(const std::string& key, Vec3* field, const std::string& unit, const std::string& doc,
+               double max_norm = std::numeric_limits<double>::infinity());
   // Every mechanism key (mechanisms/catalogue.h): the three choices, every mechanism's parameters, and
   // the crushing stage's keys; `crushing_key` adds the on/off switch `crushing`.
   Schema& mechanisms(MechanismSettings* m, bool crushing_key);

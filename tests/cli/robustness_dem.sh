@@ -14,42 +14,8 @@ source "$src/tests/cli/lib/expect_bad.sh"
 cd "$tmp"
 
 "$ballast" generate --count 4 --grading 8/11 --seed 3 --out rocks > /dev/null
-# A floor and four rocks above it; $1 file, $2 text for [engine], $3 text for [[bodies]].
-scene() {
-  cat > "$1" <<EOT
-[engine]
-damping = 0.3
-threads = 1
-$2
-[run]
-steps = 2000
-[output]
-probe_every = 250
-vtk_every = 0
-[[material]]
-name = "rock"
-kv = 2e9
-ks = 2e5
-[[material]]
-name = "steel"
-kv = 2e9
-ks = 2e5
-crushable = false
-[[walls]]
-type = "plane"
-material = "steel"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-size = 0.2
-[[bodies]]
-file = "rocks/rocks.shapes.json"
-material = "rock"
-lattice_spacing = 0.016
-lattice_origin = [-0.016, -0.016, 0.012]
-lattice_columns = [2, 2]
-$3
-EOT
-}
+source "$src/tests/cli/lib/floor_scene.sh"
+scene() { floor_scene "$1" rocks/rocks.shapes.json "$2" "$3"; }
 scene ok.toml "" ""
 
 # --- scenes: values no run can use are refused with the line -----------------------------------

@@ -46,40 +46,11 @@ sys.stdout.buffer.write(struct.pack("<II", len(packed), len(raw)) + packed)'
 # The simulator's readers. A scene whose body is the cube the scene target leaves beside it; its
 # checkpoint without the trailing checksum (fuzz_checkpoint appends it); configs and recordings with
 # the leading byte that picks the reader (0: Hummel config / recording, 1: crush-test config / PSD).
-cat > scene.toml <<'EOT'
-[engine]
-damping = 0.3
-threads = 1
-gravity = [0.0, 0.0, -9.81]
-[run]
-steps = 20
-[output]
-probe_every = 10
-vtk_every = 0
-[[material]]
-name = "rock"
-kv = 2e9
-ks = 2e5
-[[material]]
-name = "steel"
-kv = 2e9
-ks = 2e5
-crushable = false
-[[walls]]
-type = "plane"
-material = "steel"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-size = 0.1
-[[bodies]]
-file = "cube.off"
-material = "rock"
-velocity = [0.0, 0.0, -0.1]
-lattice_spacing = 0.02
-lattice_origin = [0.0, 0.0, 0.012]
-lattice_columns = [1, 1]
-EOT
-sed -e 's/"cube.off"/"gen\/rocks.shapes.json"/' -e 's/^lattice_spacing = .*/lattice_spacing = 0.06/' -e 's/^lattice_origin = .*/lattice_origin = [0.0, 0.0, 0.04]/' scene.toml > scene_gen.toml
+source "$root/tests/cli/lib/floor_scene.sh"
+floor_scene scene.toml cube.off 'gravity = [0.0, 0.0, -9.81]' 'velocity = [0.0, 0.0, -0.1]'
+sed -i 's/^steps = 2000/steps = 20/' scene.toml
+floor_scene scene_gen.toml gen/rocks.shapes.json "" ""
+sed -i -e 's/^steps = 2000/steps = 20/' -e 's/^lattice_spacing = .*/lattice_spacing = 0.06/' -e 's/^lattice_origin = .*/lattice_origin = [0.0, 0.0, 0.04]/' scene_gen.toml
 "$ballast" simulate scene_gen.toml --out run --quiet > /dev/null
 head -c -8 run/checkpoint.bin > checkpoint.cut
 { printf '\0'; cat "$root/sim/scenes/yade-peer-hummel.toml"; } > hummel.cfg

@@ -9,6 +9,7 @@
 #   BALLAST_FUZZ_TARGETS="stl pcd" bash scripts/fuzz.sh 600
 #   bash scripts/fuzz.sh --build-only       configure and build build-fuzz/ (the sanitizer test suite
 #                                           runs there too: scripts/test-all.sh --sanitize)
+#   BALLAST_FUZZ_NO_BUILD=1 bash scripts/fuzz.sh 600   run the targets already built
 # The corpus grows in build-fuzz/fuzz/corpus/<target>/ and is reused by later runs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,9 +29,9 @@ for tool in clang-14 clang++-14; do
   command -v $tool > /dev/null || { echo "fuzz.sh: $tool not found: run scripts/setup.sh (Debian packages clang-14, libclang-rt-14-dev)" >&2; exit 1; }
 done
 # Benchmarks are not needed here; RelWithDebInfo keeps the sanitizers' reports readable.
-CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DBALLAST_SANITIZE=ON -DBALLAST_FUZZ=ON -DBALLAST_BENCHMARKS=OFF > /dev/null
-cmake --build "$build" -j "$jobs"
+[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || cmake --build "$build" -j "$jobs"
 [ $build_only -eq 1 ] && exit 0
 
 work=$build/fuzz

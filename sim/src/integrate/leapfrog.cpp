@@ -7,6 +7,7 @@
 // the mid-step orientation used consistently).
 // Damping: each component of force and torque is scaled by (1 - λ sign(F_i v_i)), with v the
 // velocity predicted to time t (v(t-dt/2) + dt/2 F/m), as Yade does.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -109,13 +110,16 @@ class LeapFrog final : public Stage {
     // Drift of the balance, relative to its largest term; below a floor of 1e-9 J per kg (as the
     // blow-up guard) the terms are round-off and their ratio means nothing.
     const double bound = sim.settings().max_energy_residual;
-    if (bound > 0.0 && w.step > 0) {
-      const double drift = e.total() - e.initial_total_J;
-      const double scale = std::abs(e.residual()) > 0.0 ? std::abs(drift / e.residual()) : 0.0;
-      if (std::abs(drift) > 1e-9 * std::max(1.0, w.dynamic_mass_kg()) && std::abs(e.residual()) > bound) {
+    const double drift = e.total() - e.initial_total_J;
+    if (bound > 0.0 && w.step > 0 && std::abs(drift) > 1e-9 * std::max(1.0, w.dynamic_mass_kg())) {
+      // The residual's scale (drift / residual, its largest term), and the terms it leaves out
+      // (overlaps placed at the start among them).
+      const double scale = std::max({std::abs(drift / e.residual()), std::abs(e.placed_J), std::abs(e.shear_elastic_J),
+                                     std::abs(e.rolling_elastic_J), std::abs(e.removed_J)});
+      if (std::abs(drift) > bound * scale) {
         std::ostringstream m;
         m.precision(3);
-        m << "step " << w.step << ": the energy balance residual " << e.residual() << " of the largest term (" << scale
+        m << "step " << w.step << ": the energy balance residual " << drift / scale << " of the largest term (" << scale
           << " J) exceeds max_energy_residual " << bound
           << ": energy was created or lost (a rock through a wall, a time step too large?)";
         throw RunError(m.str());

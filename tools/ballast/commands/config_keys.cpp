@@ -15,7 +15,7 @@ int run(Args& args) {
   if (!args.positionals().empty()) throw CliError("unexpected argument '" + args.positionals()[0] + "'");
   sim::HummelSettings hummel;
   sim::CrushTestSettings crush;
-  sim::EngineSettings engine;
+  sim::EngineSettings engine = sim::scene_engine_defaults();
   std::optional<double> dt;
   std::string policy = "adapt";
   sim::EndCondition end;

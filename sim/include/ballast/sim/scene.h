@@ -28,10 +28,17 @@ struct OutputSettings {
   bool vtk = true;             // write the VTK series at all
 };
 
+// A scene's engine defaults: the library's, with the energy-balance check on (docs/scene.md).
+inline EngineSettings scene_engine_defaults() {
+  EngineSettings s;
+  s.max_energy_residual = 0.2;
+  return s;
+}
+
 struct Scene {
   std::string path;
   World world;
-  EngineSettings engine;
+  EngineSettings engine = scene_engine_defaults();
   EndCondition end;
   OutputSettings output;
   MechanismSettings mechanisms;       // [mechanisms]: normal law, rolling, crushing (off by default)

@@ -40,6 +40,17 @@ expect_exit 1 "random.pcd" convert random.pcd --out o_random
 printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n' > lying.pcd
 expect_exit 1 "announces 100000000 points" convert lying.pcd --out o_lying
 
+# binary_compressed PCD data whose LZF stream does not fit crashed PCL (SIGSEGV, found by fuzz_pcd):
+# our walk of the stream refuses a run past its end and a copy from before its start.
+lzf_pcd() {  # $1 file, $2 the stream's bytes (printf format), $3 their count
+  printf 'VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 4\nHEIGHT 1\nPOINTS 4\nDATA binary_compressed\n' > "$1"
+  python3 -c 'import struct,sys; sys.stdout.buffer.write(struct.pack("<II", int(sys.argv[1]), 48))' "$3" >> "$1"
+  printf "$2" >> "$1"
+}
+lzf_pcd run_past_end.pcd '\037\000\000\000' 4
+expect_exit 1 "run_past_end.pcd:9: binary_compressed data is corrupt (a literal run past the end" convert run_past_end.pcd --out o_lzf1
+lzf_pcd copy_before_start.pcd '\040\000\000\000' 4
+expect_exit 1 "binary_compressed data is corrupt (a copy from before the start" convert copy_before_start.pcd --out o_lzf2
 # /dev/zero and /dev/urandom behind a scan's name were read until std::bad_alloc.
 for ext in stl off obj; do
   ln -s /dev/zero "zero.$ext"

@@ -27,6 +27,10 @@ scene heavy.toml "gravity = [0.0, 0.0, -1e300]" ""
 expect_bad "heavy.toml:4: engine.gravity: expected a length of at most 10000 m/s^2" simulate heavy.toml --out r_heavy
 scene spin.toml "" "angular_velocity = [0.0, 1e20, 0.0]"
 expect_bad "bodies.angular_velocity: expected a length of at most" simulate spin.toml --out r_spin
+# A wall too large to make solids of escaped the scene reader as a geometry error (found by fuzz_scene).
+scene huge_wall.toml "" ""
+sed -i 's/^size = 0.2/size = 4.7e103/' huge_wall.toml
+expect_bad "huge_wall.toml:24: walls.size: expected at most 1e+06 m" simulate huge_wall.toml --out r_wall
 # dt = 0.0 was taken as unset.
 scene dt0.toml "dt = 0.0" ""
 expect_bad "dt0.toml:4: engine.dt: expected a number > 0 s, got 0" simulate dt0.toml --out r_dt0

@@ -67,6 +67,49 @@ std::uint32_t get_u32(const std::string& bytes, size_t at) {
 
 }  // namespace
 
+namespace {
+
+// Walks an LZF stream (the format PCL's binary_compressed uses) without unpacking it: PCL crashed on
+// streams whose back references or runs do not fit (found by tests/fuzz/fuzz_pcd.cpp). A control byte
+// below 32 starts a literal run of that many plus one bytes; otherwise its top three bits (7: plus the
+// next byte) plus two are a copy's length, its low five bits and the next byte its distance minus one.
+void check_lzf(const std::string& where, const std::string& bytes, std::uint64_t start, std::uint64_t size,
+               std::uint64_t unpacked) {
+  const auto* in = reinterpret_cast<const unsigned char*>(bytes.data()) + start;
+  std::uint64_t ip = 0, op = 0;
+  auto bad = [&](const std::string& what) {
+    throw io::IoError(where + ": binary_compressed data is corrupt (" + what + " at byte " + std::to_string(ip) +
+                      " of " + std::to_string(size) + ")");
+  };
+  while (ip < size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {
+      const std::uint64_t len = ctrl + 1;
+      if (len > size - ip) bad("a literal run past the end");
+      if (len > unpacked - op) bad("more bytes than it unpacks to");
+      ip += len;
+      op += len;
+    } else {
+      std::uint64_t len = ctrl >> 5;
+      if (len == 7) {
+        if (ip >= size) bad("a copy length past the end");
+        len += in[ip++];
+      }
+      if (ip >= size) bad("a copy distance past the end");
+      const std::uint64_t back = ((ctrl & 0x1fu) << 8) + in[ip++] + 1;
+      len += 2;
+      if (back > op) bad("a copy from before the start");
+      if (len > unpacked - op) bad("more bytes than it unpacks to");
+      op += len;
+    }
+  }
+  if (op != unpacked)
+    throw io::IoError(where + ": binary_compressed data unpacks to " + std::to_string(op) + " bytes, its size says " +
+                      std::to_string(unpacked));
+}
+
+}  // namespace
+
 PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
   if (bytes.empty()) throw io::IoError(path + ": empty file, expected a PCD point cloud");
   PcdHeader h;
@@ -205,6 +248,7 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
     if (uncompressed > 100 * compressed + 1024)
       throw io::IoError(where + ": binary_compressed data of " + std::to_string(compressed) +
                         " bytes cannot unpack to " + std::to_string(uncompressed) + " (corrupt sizes)");
+    check_lzf(where, bytes, h.data_offset + 8, compressed, uncompressed);
   } else {
     // PCL skips empty lines and reads every other line as one point, so each of the first POINTS
     // non-empty lines must hold exactly the header's number of values.

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "ballast/shape/io/shape_set.h"
+#include "ballast/shape/types.h"
 #include "ballast/sim/config/checked_table.h"
 #include "ballast/sim/config/schema.h"
 #include "ballast/sim/scene.h"
@@ -225,7 +226,9 @@ Scene read_scene(const std::string& path) {
       } else if (type == "plane") {
         const Vec3 p = t.vec3("point", Vec3::Zero(), e, "m", kMaxPosition_m), n = t.vec3("normal", Vec3::UnitZ(), e, "unit vector");
         if (!(n.norm() > 0.0)) t.fail(t.node("normal"), "normal", "expected a non-zero vector");
-        facets = square_facets(p, n, t.positive("size", 1.0, e, "m"));
+        const double size = t.positive("size", 1.0, e, "m");
+        if (size > kMaxPosition_m) t.fail(t.node("size"), "size", "expected at most 1e+06 m");
+        facets = square_facets(p, n, size);
       } else {
         const std::string file = resolve(t.required_text("file", e));
         for (const auto& s : io::read_shapes_any(file).shapes)
@@ -235,13 +238,19 @@ Scene read_scene(const std::string& path) {
               facets.push_back({{s.shape.vertices()[loop[0]], s.shape.vertices()[loop[k]], s.shape.vertices()[loop[k + 1]]}});
           }
       }
+    } catch (const InputError&) {
+      throw;  // a key of this wall: names its own line already
     } catch (const SimError& err) {
       t.fail(nullptr, type, err.what());
     } catch (const std::exception& err) {
       t.fail(nullptr, type, err.what());
     }
     t.finish("docs/scene.md");
-    add_wall_facets(w, facets, mat, thick);
+    try {
+      add_wall_facets(w, facets, mat, thick);
+    } catch (const GeometryError& err) {  // facets too large or too thin to make solids of (found by fuzz_scene)
+      t.fail(nullptr, type, std::string("its facets cannot be made into wall solids: ") + err.what());
+    }
     e["facets"] = facets.size();
     echo["walls"].push_back(e);
   }

@@ -51,6 +51,9 @@ lzf_pcd run_past_end.pcd '\037\000\000\000' 4
 expect_exit 1 "run_past_end.pcd:9: binary_compressed data is corrupt (a literal run past the end" convert run_past_end.pcd --out o_lzf1
 lzf_pcd copy_before_start.pcd '\040\000\000\000' 4
 expect_exit 1 "binary_compressed data is corrupt (a copy from before the start" convert copy_before_start.pcd --out o_lzf2
+# A NUL byte in a PCD header made PCL use freed memory (found by fuzz_pcd): the header must be text.
+printf 'VERSION 0.7\nFIELDS x y z rgb\000\nSIZE 4 4 4 4\n' > nul_header.pcd
+expect_exit 1 "nul_header.pcd:2: a control byte in the header" convert nul_header.pcd --out o_nul
 # /dev/zero and /dev/urandom behind a scan's name were read until std::bad_alloc.
 for ext in stl off obj; do
   ln -s /dev/zero "zero.$ext"

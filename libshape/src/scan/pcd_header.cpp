@@ -125,6 +125,11 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
       if (stage < 0) in.fail("no PCD header: expected lines FIELDS, SIZE, TYPE, WIDTH, POINTS and DATA");
       in.fail("unexpected end of the header, expected a DATA line (ascii, binary or binary_compressed)");
     }
+    // PCL reads the header as C strings: a NUL or another control byte in it made PCL use freed memory
+    // (found by tests/fuzz/fuzz_pcd.cpp), so the header must be text.
+    for (const char c : line)
+      if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r')
+        in.fail("a control byte in the header, expected text lines");
     const auto tokens = split(line);
     if (tokens.empty() || tokens[0][0] == '#') continue;
     const std::string_view key = tokens[0];

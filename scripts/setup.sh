@@ -12,6 +12,7 @@ packages=(
   libjs-three
   gnuplot-nox chromium chromium-driver
   libnlopt-dev libopenmpi-dev openmpi-bin
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -121,13 +121,20 @@ if need_program mpirun openmpi-bin mpirun; then
   same "$tmp/c/calibration.json" "$tmp/m/calibration.json" || fail "mpirun -np 2 differs from the serial campaign"
 fi
 
-# Bad recordings: one line, exit 2, nothing in DIR lost.
+# Bad recordings: one line, exit 2, nothing in DIR lost (a config that names no recording file).
 mkdir -p "$tmp/keep"
+python3 - "$tmp/calib.toml" > "$tmp/norec.toml" <<'EOT'
+import sys
+text = open(sys.argv[1]).read()
+a = text.index("[[recording]]")
+b = text.index("[[parameter]]")
+print(text[:a] + text[b:])
+EOT
 echo precious > "$tmp/keep/notes.txt"
 printf 'a,b\n1,2\n' > "$tmp/nohead.csv"
-expect_bad "nohead.csv:1:" calibrate "$tmp/nohead.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+expect_bad "nohead.csv:1:" calibrate "$tmp/nohead.csv" --config "$tmp/norec.toml" --out "$tmp/keep"
 sed '5s/;[^;]*$/;abc/' "$tmp/rec/lab_8kN.csv" > "$tmp/text.csv"
-expect_bad "text.csv:5:" calibrate "$tmp/text.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+expect_bad "text.csv:5:" calibrate "$tmp/text.csv" --config "$tmp/norec.toml" --out "$tmp/keep"
 python3 - "$tmp/rec/lab_8kN.csv" > "$tmp/loadonly.csv" <<'EOT'
 import sys
 lines = open(sys.argv[1]).read().splitlines()
@@ -135,9 +142,9 @@ head, rows = lines[:2], lines[2:]
 peak = max(range(len(rows)), key=lambda i: float(rows[i].split(';')[2].replace(',', '.')))
 print('\n'.join(head + rows[:peak + 1]))
 EOT
-expect_bad "no unloading branch" calibrate "$tmp/loadonly.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+expect_bad "no unloading branch" calibrate "$tmp/loadonly.csv" --config "$tmp/norec.toml" --out "$tmp/keep"
 sed '2s/force \[kN\]/force [lbf]/' "$tmp/rec/lab_8kN.csv" > "$tmp/unit.csv"
-expect_bad "unit.csv:2: column 'force [lbf]'" calibrate "$tmp/unit.csv" --config "$tmp/calib.toml" --out "$tmp/keep"
+expect_bad "unit.csv:2: column 'force [lbf]'" calibrate "$tmp/unit.csv" --config "$tmp/norec.toml" --out "$tmp/keep"
 printf '[[parameter]]\nkey = "no_such_key"\nmin = 1\nmax = 2\n' > "$tmp/badkey.toml"
 expect_bad "not a numeric key" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/badkey.toml" --out "$tmp/keep"
 printf '[[parameter]]\nkey = "rock_kv_N_m3"\nmin = 5\nmax = 2\n' > "$tmp/badrange.toml"

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/number_text.h"
 #include "ballast/shape/io/text_reader.h"
 
@@ -40,24 +41,24 @@ bool looks_like_ascii(const std::string& bytes) {
   return start != std::string::npos && bytes.compare(start, 5, "solid") == 0 && bytes.find("facet") != std::string::npos;
 }
 
-using Triangle = std::array<Vec3, 3>;
+using Triangle = StlTriangle;
 
 std::vector<Triangle> parse_binary(const std::string& path, const std::string& bytes, uint32_t count) {
   std::vector<Triangle> triangles(count);
   for (uint32_t t = 0; t < count; ++t) {
     const char* p = bytes.data() + kPreambleBytes + size_t{t} * kTriangleBytes + 12;  // skip the normal
     for (int v = 0; v < 3; ++v)
-      for (int c = 0; c < 3; ++c) {
-        float x = std::bit_cast<float>(get_u32(p + 12 * v + 4 * c));
-        if (!std::isfinite(x))
-          throw IoError(path + ": triangle " + std::to_string(t) + " has a non-finite coordinate, expected finite numbers");
-        triangles[t][v][c] = x;
-      }
+      for (int c = 0; c < 3; ++c) triangles[t][v][c] = std::bit_cast<float>(get_u32(p + 12 * v + 4 * c));
+    for (const Vec3& x : triangles[t])
+      if (const std::string problem = coordinate_problem(x.x(), x.y(), x.z()); !problem.empty())
+        throw IoError(path + ": triangle " + std::to_string(t) + ": " + problem);
   }
   return triangles;
 }
 
-std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
+}  // namespace
+
+std::vector<Triangle> parse_ascii_stl(const std::string& path, std::string bytes, NonFinite non_finite) {
   TextReader in(path, std::move(bytes), '\0');
   std::vector<Triangle> triangles;
   bool in_solid = false, in_facet = false, in_loop = false;
@@ -77,7 +78,8 @@ std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
     } else if (keyword == "vertex" && in_loop) {
       if (corners == 3) in.fail("a fourth vertex in a facet, expected 'endloop' after 3");
       in.expect_count(1, 3, "coordinates");
-      triangles.back()[corners++] = in.point(1);
+      triangles.back()[corners++] =
+          in.point(1, "triangle " + std::to_string(triangles.size() - 1) + ": ", non_finite == NonFinite::Accept);
     } else if (keyword == "endloop" && in_loop) {
       if (corners != 3) in.fail("a facet with " + std::to_string(corners) + " vertices, expected 3");
       in_loop = false;
@@ -96,6 +98,8 @@ std::vector<Triangle> parse_ascii(const std::string& path, std::string bytes) {
   if (in_solid) in.fail(std::string("unexpected end of file, expected ") + (in_facet ? "the rest of the facet" : "'endsolid'"));
   return triangles;
 }
+
+namespace {
 
 std::vector<Vec3> weld(const std::vector<Triangle>& triangles) {
   std::map<std::array<double, 3>, int> seen;
@@ -156,14 +160,14 @@ void write_binary(const ConvexPolyhedron& shape, const std::string& path, std::o
 }  // namespace
 
 ConvexPolyhedron read_stl(const std::string& path) {
-  std::string bytes = read_file(path);
+  std::string bytes = read_input_file(path);
   if (bytes.empty()) throw IoError(path + ": empty file, expected an ascii or binary STL");
   std::vector<Triangle> triangles;
   if (bytes.size() >= kPreambleBytes &&
       bytes.size() == kPreambleBytes + uint64_t{get_u32(bytes.data() + kHeaderBytes)} * kTriangleBytes) {
     triangles = parse_binary(path, bytes, get_u32(bytes.data() + kHeaderBytes));
   } else if (looks_like_ascii(bytes)) {
-    triangles = parse_ascii(path, std::move(bytes));
+    triangles = parse_ascii_stl(path, std::move(bytes));
   } else if (bytes.size() < kPreambleBytes) {
     throw IoError(path + ": " + std::to_string(bytes.size()) +
                   " bytes, too short for a binary STL (84-byte preamble) and not an ascii STL ('solid' ... 'facet')");

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "../commands.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/campaign/journal.h"
 #include "ballast/campaign/packs.h"
 #include "ballast/campaign/runners.h"
@@ -41,7 +42,7 @@ int run(Args& args) {
   if (!out) throw CliError("--out DIR is required");
   if (threads_opt < 0 || threads_opt > 4096) throw CliError("--threads: expected 0 (every core) to 4096");
   const bool resume = resume_dir.has_value();
-  if (!resume) require_output_dir(*out);
+  if (!resume) io::check_output_dir(*out);
 
   campaign::MpiSession mpi(nullptr, nullptr);
   sim::CalibrationProblem p = sim::read_calibration(*config, args.positionals());

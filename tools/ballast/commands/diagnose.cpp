@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../commands.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/campaign/journal.h"
 #include "ballast/campaign/packs.h"
 #include "ballast/campaign/runners.h"
@@ -78,7 +79,7 @@ int run(Args& args) {
   if (!out) throw CliError("--out DIR is required");
   if (threads_opt < 0 || threads_opt > 4096) throw CliError("--threads: expected 0 (every core) to 4096");
   if (refits < 0 || refits > 20) throw CliError("--refits: expected 0 to 20 candidates");
-  require_output_dir(*out);
+  io::check_output_dir(*out);
   if (from && !fs::is_regular_file(*from + "/journal.jsonl"))
     throw CliError("--from " + *from + ": no journal.jsonl there (expected the --out folder of a calibrate run)");
   const sim::CalibrationProblem base = sim::read_calibration(*config, args.positionals());

@@ -10,6 +10,7 @@
 #include "ballast/shape/generate/nuclei.h"
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/number_text.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/scan/synthetic_scan.h"
 #include "ballast/shape/shape_stats/descriptors.h"
 #include "ballast/shape/shape_stats/sieve_size.h"
@@ -22,10 +23,10 @@ namespace {
 std::pair<long, long> parse_range(const std::string& text, const std::string& what) {
   const auto colon = text.find(':');
   if (colon == std::string::npos) {
-    const long v = parse_integer(text, what);
+    const long v = parse_integer_in(text, what, 4, 200);
     return {v, v};
   }
-  return {parse_integer(text.substr(0, colon), what), parse_integer(text.substr(colon + 1), what)};
+  return {parse_integer_in(text.substr(0, colon), what, 4, 200), parse_integer_in(text.substr(colon + 1), what, 4, 200)};
 }
 
 // --form: one class for every rock, "mixed" (equant, flat, elongated in turn) or "mix:E:F:G", weights of
@@ -89,8 +90,8 @@ double radical_inverse(long i, int base) {
 
 int run(Args& args) {
   const std::string out_dir = args.required("out");
-  const long count = args.integer("count", 12);
-  const long seed = args.integer("seed", 1);
+  const long count = args.integer_in("count", 12, 1, 100000);
+  const std::uint64_t seed = args.seed("seed", 1);
   const std::string rocks_opt = args.value_or("rocks", "tangent");
   const auto triangles_opt = args.value("triangles");
   const auto noise_opt = args.value("noise");
@@ -99,7 +100,8 @@ int run(Args& args) {
   const std::string format_opt = args.value_or("format", "mixed");
   const std::string form_opt = args.value_or("form", "mixed");
   const double min_face_fraction = args.number("min-face-fraction", 0.0);
-  const long holes_opt = args.integer("holes", -1);
+  const bool holes_given = args.value("holes").has_value();
+  const long holes_fixed = args.integer_in("holes", 0, 0, scan::kMaxSyntheticHoles);
   const auto r_eq_opt = args.value("r-eq-mm");
   const auto min_crease_opt = args.value("min-crease");
   // The Voronoi generator's settings (rocks voronoi): as `ballast generate` takes them.
@@ -132,25 +134,26 @@ int run(Args& args) {
           ": only with --rocks tangent (a Voronoi rock's faces come from its cell and chips, its size from --grading)");
   const auto [faces_lo, faces_hi] = parse_range(faces_opt.value_or("8:30"), "--faces");
   const double r_eq_mm = r_eq_opt ? parse_number(*r_eq_opt, "--r-eq-mm") : 25.0;
-  if (count < 1 || count > 100000) throw CliError("--count: expected 1..100000, got " + std::to_string(count));
-  if (seed < 0) throw CliError("--seed: expected a non-negative integer, got " + std::to_string(seed));
   if (faces_lo < 4 || faces_hi < faces_lo || faces_hi > 200) throw CliError("--faces: expected MIN:MAX with 4 <= MIN <= MAX <= 200");
   if (units != "m" && units != "mm" && units != "mixed") throw CliError("--units: expected m, mm or mixed, got '" + units + "'");
   if (format_opt != "stl" && format_opt != "ply" && format_opt != "obj" && format_opt != "mixed")
     throw CliError("--format: expected stl, ply, obj or mixed, got '" + format_opt + "'");
   const std::array<double, 3> form_weights = parse_form_weights(form_opt);
   if (!(min_face_fraction >= 0 && min_face_fraction < 0.05)) throw CliError("--min-face-fraction: expected 0 <= F < 0.05");
-  if (!(r_eq_mm > 0)) throw CliError("--r-eq-mm: expected a positive number");
+  // Sizes from 1 um to 100 m: beyond, the files' coordinates leave the range readers accept (+-1e9).
+  if (!(r_eq_mm >= 1e-3 && r_eq_mm <= 1e5))
+    throw CliError("--r-eq-mm: expected a mean r_eq from 0.001 to 100000 mm, got " + io::exact_decimal(r_eq_mm));
   // Tangent rocks are redrawn below 10 degrees (a fainter crease under the noise is no face a scan
   // shows); Voronoi rocks are the generator's as they are, faint creases included, as real rocks have them.
   const double min_crease_deg = min_crease_opt ? parse_number(*min_crease_opt, "--min-crease") : tangent ? 10.0 : 0.0;
-  if (!(min_crease_deg >= 0 && min_crease_deg < 60)) throw CliError("--min-crease: expected 0 <= DEG < 60");
+  if (!(min_crease_deg >= 0 && min_crease_deg <= scan::kMaxSyntheticCreaseDeg))
+    throw CliError("--min-crease: expected 0 to " + io::exact_decimal(scan::kMaxSyntheticCreaseDeg) +
+                   " degrees, got " + io::exact_decimal(min_crease_deg));
   const double regularise_fraction = regularise_opt ? parse_number(*regularise_opt, "--regularise")
                                      : tangent      ? 0.0
                                                     : 0.01;
   if (!(regularise_fraction >= 0 && regularise_fraction < 0.05)) throw CliError("--regularise: expected 0 <= F < 0.05");
-  const long fixed_triangles = triangles_opt ? parse_integer(*triangles_opt, "--triangles") : 0;
-  if (triangles_opt && (fixed_triangles < 80 || fixed_triangles > 50'000'000)) throw CliError("--triangles: expected 80..50000000");
+  const long fixed_triangles = triangles_opt ? parse_integer_in(*triangles_opt, "--triangles", 80, 50'000'000) : 0;
   const double fixed_noise = noise_opt ? parse_number(*noise_opt, "--noise") : -1;
   if (noise_opt && !(fixed_noise >= 0 && fixed_noise <= 0.1)) throw CliError("--noise: expected 0..0.1 (relative to r_eq)");
   if (!tangent) {
@@ -170,7 +173,7 @@ int run(Args& args) {
     }
   }
 
-  std::filesystem::create_directories(out_dir);
+  io::OutputSet outputs(out_dir);  // refuses an existing file as --out before any work
   static const char* kFormats[] = {"stl", "ply", "obj"};
   static const scan::ScanForm kForms[] = {scan::ScanForm::Equant, scan::ScanForm::Flat, scan::ScanForm::Elongated};
   for (long i = 0; i < count; ++i) {
@@ -189,7 +192,7 @@ int run(Args& args) {
     // Log-uniform 5k..50k triangles unless fixed: dense like a scanner, small enough to commit.
     spec.triangles = triangles_opt ? static_cast<int>(fixed_triangles) : static_cast<int>(5000 * std::pow(10.0, uniform01(rng)));
     spec.noise_rel = noise_opt ? fixed_noise : 0.002 + 0.008 * uniform01(rng);
-    spec.holes = holes_opt >= 0 ? static_cast<int>(holes_opt) : (i % 4 == 3 ? 1 + static_cast<int>(i % 2) : 0);
+    spec.holes = holes_given ? static_cast<int>(holes_fixed) : (i % 4 == 3 ? 1 + static_cast<int>(i % 2) : 0);
     spec.min_crease_deg = min_crease_deg;
     if (tangent) spec.r_eq_m = r_eq_mm * 1e-3 * (0.7 + 0.6 * uniform01(rng));
     scan::SyntheticScan s;
@@ -255,8 +258,9 @@ int run(Args& args) {
     char stem[96];
     std::snprintf(stem, sizeof stem, "synth_%03ld_%s_f%02d%s", i, scan::to_string(spec.form), spec.faces,
                   unit == "mm" ? "_mm" : "");
-    const std::string base = (std::filesystem::path(out_dir) / stem).string();
+    const std::string base = outputs.path(stem);
     const std::string scan_path = base + "." + format;
+    const std::string shown_path = (std::filesystem::path(out_dir) / stem).string() + "." + format;
     if (format == "stl") scan::write_binary_stl(s.mesh, scan_path, scale);
     else if (format == "ply") scan::write_binary_ply(s.mesh, scan_path, scale);
     else scan::write_ascii_obj(s.mesh, scan_path, scale);
@@ -265,10 +269,11 @@ int run(Args& args) {
     truth["generator"] = {{"tool", "ballast make-scans"}, {"tool_version", BALLAST_VERSION}, {"seed", seed}, {"index", i}};
     truth["rock"] = rock_record;
     io::write_file_atomically(base + ".truth.json", [&](std::ostream& o) { o << truth.dump(1) << "\n"; });
-    std::cout << scan_path << ": " << spec.faces << " faces, " << s.mesh.triangles.size() << " triangles, noise "
+    std::cout << shown_path << ": " << spec.faces << " faces, " << s.mesh.triangles.size() << " triangles, noise "
               << spec.noise_rel * 100 << " % r_eq, " << spec.holes << " holes, min face "
               << s.min_face_fraction * 100 << " % of the surface, " << unit << "\n";
   }
+  outputs.commit();
   return 0;
 }
 
@@ -286,10 +291,11 @@ const Command kMakeScans{
     "                          [--chip-depth LO/HI] [--regularise F]\n\n"
     "Draws N random convex rocks, triangulates each densely as a scanner would (T triangles, default\n"
     "log-uniform 5k..50k), adds Gaussian surface noise (REL times r_eq, default uniform 0.002..0.01), cuts\n"
-    "holes (default: 1-2 in every 4th rock) and writes DIR/synth_<i>_<form>_f<faces>[_mm].<stl|ply|obj>\n"
+    "holes (H from 0 to 20; default: 1-2 in every 4th rock) and writes DIR/synth_<i>_<form>_f<faces>[_mm].<stl|ply|obj>\n"
     "(binary STL, binary PLY, ascii OBJ; default mixed; units default: every 6th rock in millimetres) beside\n"
     "a .truth.json (planes, volume_m3, r_eq_m, sieve_size_m, face area fractions, the rock's generator).\n"
-    "Rock i depends only on S and i.\n"
+    "Rock i depends only on S and i. N is 1 to 100000, T 80 to 50000000, S 0 to 2^64-1, H 0 to 20, R 0.001 to\n"
+    "100000 mm, DEG at most 45. DIR appears complete or not at all.\n"
     "  --rocks tangent   (default) random tangent planes, so the face count is exact (MIN:MAX, default 8:30),\n"
     "                    stretched by the form's semi-axes, scaled to r_eq around R mm (default 25, +-30 %)\n"
     "  --rocks voronoi   one rock of the Voronoi generator (`ballast generate`, docs/generate.md) per scan:\n"

@@ -18,6 +18,9 @@
 
 #include "../commands.h"
 #include "ballast/shape/io/atomic_file.h"
+#include "ballast/shape/io/input_file.h"
+#include "ballast/shape/io/json_file.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/shape/report/html.h"
 
 namespace ballast::cli {
@@ -61,13 +64,7 @@ std::optional<json> load_json(const fs::path& dir, const std::string& rel) {
   const fs::path p = dir / rel;
   std::error_code ec;
   if (!fs::exists(p, ec)) return std::nullopt;
-  if (!fs::is_regular_file(p, ec)) throw CliError(p.string() + ": not a regular file");
-  const std::string text = io::read_file(p.string());
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw CliError(p.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  return io::read_json_file(p.string());  // IoError (exit 2) for a FIFO, a folder, bad JSON, 1e400
 }
 
 // The value at `key` of object `j`, or a CliError naming the file and what is missing.
@@ -354,7 +351,8 @@ void read_generate(const fs::path& dir, Stage& st) {
   const json& cdb = need(check, "distance_before", file);
   const json& cda = need(check, "distance_after", file);
   std::vector<std::vector<std::string>> rows;
-  for (const auto& [k, v] : db.items()) {
+  for (const auto& item : db.items()) {
+    const std::string& k = item.key();  // not a structured binding: clang 14 cannot capture those
     auto at = [&](const json& o) { return o.contains(k) && o.at(k).is_number() ? fixed(o.at(k).get<double>(), 3) : "–"; };
     rows.push_back({html_escape(k), at(db), at(da), at(cdb), at(cda)});
   }
@@ -716,8 +714,13 @@ void read_diagnose(const fs::path& dir, Stage& st) {
 
 // "name<TAB or spaces>seconds" per line, as scripts/main-job.sh writes.
 std::vector<std::pair<std::string, double>> read_times(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw CliError("--times: cannot open '" + path + "'");
+  std::string text;
+  try {
+    text = io::read_input_file(path);
+  } catch (const io::IoError& e) {
+    throw CliError(std::string("--times: ") + e.what());
+  }
+  std::istringstream in(text);
   std::vector<std::pair<std::string, double>> out;
   std::string line;
   int no = 0;
@@ -746,6 +749,9 @@ int run(Args& args) {
   const fs::path dir = args.positionals()[0];
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw CliError(dir.string() + ": not a directory");
+  // One output, DIR/index.html, written atomically (no staging folder: the stages' outputs in DIR are
+  // its inputs); a folder in its place is refused before anything is read.
+  io::check_output_file((dir / "index.html").string(), "DIR");
   std::vector<std::pair<std::string, double>> times;
   if (times_path) times = read_times(*times_path);
 

@@ -4,6 +4,7 @@
 #include "../commands.h"
 #include "ballast/output/scene_outputs.h"
 #include "ballast/sim/checkpoint.h"
+#include "ballast/shape/io/output_set.h"
 #include "ballast/sim/run/run_scene.h"
 #include "ballast/sim/sim_error.h"
 
@@ -19,7 +20,7 @@ int run(Args& args) {
   args.finish();
   if (args.positionals().size() != 1) throw CliError("expected one scene file (see --help)");
   if (out.empty()) throw CliError("--out DIR is required");
-  require_output_dir(out);
+  io::check_output_dir(out);
   if (threads < 0 || threads > 1024) throw CliError("--threads: expected a thread count from 0 (default) to 1024");
   std::int64_t steps = -1;
   if (steps_text) {

@@ -44,13 +44,17 @@ CalibrationProblem with_candidate(const CalibrationProblem& base, const Candidat
 nlohmann::json locate(const CalibrationProblem& p, const CampaignResult& r) {
   nlohmann::json out;
   const auto features = p.features();
+  // Several phases are tested at once: each at 0.05 / (number of phases) (Bonferroni), so that the
+  // chance of any false alarm is at most 5 %.
+  const double level = r.misfit.contains("by_phase") ? 0.05 / std::max<double>(1.0, double(r.misfit["by_phase"].size())) : 0.05;
+  out["phase_level"] = level;
   if (r.misfit.contains("by_phase"))
     for (const auto& [phase, m] : r.misfit["by_phase"].items())
       out["phases"].push_back({{"phase", phase},
                                {"chi2", m["chi2"]},
                                {"dof", m["dof"]},
                                {"p_value", m["p_value"]},
-                               {"significant", m["p_value"].get<double>() < 0.05}});
+                               {"significant", m["p_value"].get<double>() < level}});
   const auto& bp = r.points[r.best_point];
   const size_t n = features.size();
   for (size_t f = 0; f < n && bp.ok; ++f) {
@@ -98,6 +102,13 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   s.delta.assign(d.data(), d.data() + n);
   s.ok = true;
   return s;
+}
+
+bool any_phase_significant(const nlohmann::json& located) {
+  if (located.contains("phases"))
+    for (const auto& ph : located["phases"])
+      if (ph["significant"].get<bool>()) return true;
+  return false;
 }
 
 double chi2_of(const CampaignResult& r) {
@@ -151,12 +162,17 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     d.misfit_after = chi2_per_dof_of(*best);
     const double p_after = best->misfit["total"]["p_value"].get<double>();
     if (p_after < 0.05) d.notes.push_back(d.mechanism + " explains part of the misfit; a significant misfit remains (p = " + std::to_string(p_after) + ")");
-  } else if (base_p >= 0.05) {
+  } else if (base_p >= 0.05 && !any_phase_significant(d.located)) {
     d.verdict = "none";
     d.misfit_after = d.misfit_before;
   } else {
     d.verdict = "unexplained";
     d.misfit_after = d.misfit_before;
+    std::string where;
+    if (d.located.contains("phases"))
+      for (const auto& ph : d.located["phases"])
+        if (ph["significant"].get<bool>()) where += (where.empty() ? "" : ", ") + ph["phase"].get<std::string>();
+    d.notes.push_back("a significant misfit no candidate removes" + (where.empty() ? std::string(" (in total)") : " in: " + where));
   }
   return d;
 }
@@ -188,7 +204,7 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "screen every candidate at the baseline's best fit (common seeds); refit those whose linear chi2 drop exceeds "
       "2.71; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
-      "'none' when the baseline fits (p >= 0.05), else 'unexplained'";
+      "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   j["baseline_parameters"] = nlohmann::json::array();
   for (const auto& p : d.baseline.parameters) j["baseline_parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}});
   j["fingerprint"] = base.fingerprint();

@@ -12,7 +12,8 @@
 //   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (the 5 % point of
 //             the 50:50 mixture of χ²₀ and χ²₁: the null puts the extra parameter on its bound,
 //             mechanism off) is the answer, the largest drop first; none, and the baseline fits
-//             (p ≥ 0.05): "none"; none, and it does not: "unexplained", with the phases that miss
+//             (total p ≥ 0.05 and no phase below 0.05 / phases): "none"; none, and it does not:
+//             "unexplained", with the phases that miss
 #pragma once
 #include <map>
 #include <nlohmann/json.hpp>
@@ -64,8 +65,8 @@ struct Diagnosis {
   std::vector<std::string> notes;
 };
 
-// The misfit by phase and feature of a campaign, flagged where it is significant (p < 0.05 for a
-// phase, |z| > 2.5 for a feature).
+// The misfit by phase and feature of a campaign, flagged where it is significant (p < 0.05 / phases
+// for a phase, |z| > 2.5 for a feature).
 nlohmann::json locate(const CalibrationProblem& p, const CampaignResult& r);
 
 // The runner of one stage's tasks for problem `p` ("baseline", "screen_<name>", "refit_<name>"): the

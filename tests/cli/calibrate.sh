@@ -30,7 +30,7 @@ grep -q '^time \[s\];displacement \[mm\];force \[kN\]$' "$tmp/rec/lab_8kN.csv" |
 cat > "$tmp/calib.toml" <<EOF
 [calibration]
 seeds = [1, 2]
-scatter_seeds = [3, 4]
+scatter_seeds = [3, 4, 5, 6]
 rock_count = 60
 design_points = 6
 zoom_points = 4
@@ -63,7 +63,7 @@ runs=$(grep -c '^calibrate: \[' "$tmp/c.log")
 python3 - "$tmp/c" "$runs" <<'EOT' || fail "calibration.json"
 import json, sys, csv
 d = sys.argv[1]
-assert int(sys.argv[2]) == 32, ("one progress line per run", sys.argv[2])
+assert int(sys.argv[2]) == 34, ("one progress line per run", sys.argv[2])
 j = json.load(open(d + "/calibration.json"))
 p = j["parameters"][0]
 assert p["key"] == "rock_kv_N_m3"
@@ -71,11 +71,11 @@ assert p["lo95"] <= 8e10 <= p["hi95"], ("the hidden k_v 8e10 is outside the 95 %
 assert p["lo95"] < p["best"] < p["hi95"]
 print("rock_kv_N_m3: best %.3g, 95 %% %.3g .. %.3g, determined %s" % (p["best"], p["lo95"], p["hi95"], p["determined"]))
 assert j["chi2_per_dof"] > 0 and j["misfit"]["by_phase"]["loading_low"]["dof"] == 2
-assert j["noise"]["scatter_packs"] == 4 and len(j["noise"]["features"]) == 8
+assert j["noise"]["scatter_packs"] == 6 and len(j["noise"]["features"]) == 8
 assert all(f["scatter_sd"] > 0 for f in j["noise"]["features"])
 rows = [r for r in csv.reader(l for l in open(d + "/evaluations.csv") if not l.startswith("#"))]
 assert rows[0][:4] == ["stage", "point", "seed", "rock_kv_N_m3"], rows[0]
-assert len(rows) - 1 == j["runs"] == 32
+assert len(rows) - 1 == j["runs"] == 34
 EOT
 grep -q 'data-js-errors' "$tmp/c/report.html" || fail "report page"
 grep -c '<svg' "$tmp/c/report.html" | grep -q '^[3-9]' || fail "report plots"

@@ -123,12 +123,15 @@ assert all(loops[k]["threads"] == 1 for k in ("contact law", "sum forces", "inte
 assert loops["crushing"]["threads"] == 0, loops  # crushing is off: its loop never ran
 EOT
 # 530 rocks on a close lattice (neighbours' boxes overlap: thousands of candidate pairs), crushing
-# on: every loop runs on two threads, and the state after 40 steps is the one-thread run's.
+# on: every loop runs on two threads, and the state after 40 steps is the one-thread run's. The rocks
+# start overlapping (their stored energy is not in the ledger), so the energy-balance stop is off.
 "$ballast" generate --count 530 --grading 8/11 --seed 3 --out "$tmp/many" >/dev/null
 cat > "$tmp/many.toml" <<EOT
 [run]
 steps = 40
 max_initial_overlap = 0.2
+[engine]
+max_energy_residual = 0
 [output]
 vtk = false
 [mechanisms]

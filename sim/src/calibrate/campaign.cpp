@@ -99,7 +99,13 @@ Box quantile_box(const Posterior& post, const Box& within, double q, double wide
 
 // Importance sampling of the posterior (uniform prior on `trusted`) with a Halton sequence, the
 // sampling box shrunk around the mass while the effective sample size is poor; then the mode.
-Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trusted, std::uint64_t seed) {
+// nu: the degrees of freedom of the measured scatter (packs - 1; 0 before it is measured). With a
+// covariance estimated from few packs the likelihood of the features is a multivariate t with nu
+// degrees of freedom rather than a Gaussian (heavier tails: wider intervals from fewer packs):
+// log L = -(nu + d) / 2 log(1 + chi2 / nu). Its mode is the Gaussian's (a monotone function of chi2).
+Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trusted, std::uint64_t seed, double nu = 0.0) {
+  const double d = static_cast<double>(m.dof_features());
+  auto log_like = [&](double chi2) { return nu > 0 ? -0.5 * (nu + d) * std::log1p(chi2 / nu) : -0.5 * chi2; };
   Posterior post;
   Box box = trusted;
   for (int iter = 0; iter < 5; ++iter) {
@@ -113,7 +119,8 @@ Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trust
     }
     post.w.resize(kPosteriorSamples);
     double sum = 0, sum2 = 0;
-    for (size_t i = 0; i < kPosteriorSamples; ++i) sum += post.w[i] = std::exp(-0.5 * (chi[i] - best));
+    const double top = log_like(best);
+    for (size_t i = 0; i < kPosteriorSamples; ++i) sum += post.w[i] = std::exp(log_like(chi[i]) - top);
     for (double& w : post.w) sum2 += (w /= sum) * w;
     post.ess = 1.0 / sum2;
     post.box = box;
@@ -360,7 +367,8 @@ CampaignResult Campaign::run() {
     scatter_packs_ = c.samples;
   }
   s = fit(nullptr);
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 202);
+  const double nu = std::max(1.0, double(scatter_packs_ - 1));
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 202, nu);
 
   // 3. Zoom: a design over the box that holds the posterior.
   const Box zoom = quantile_box(post, unit, 0.005, 0.25, 0.1);
@@ -372,7 +380,7 @@ CampaignResult Campaign::run() {
     trusted.lo[d] = std::max(0.0, zoom.lo[d] - w), trusted.hi[d] = std::min(1.0, zoom.hi[d] + w);
   }
   if (!s.quadratic() || points_.size() == 0) trusted = unit;
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 303);
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 303, nu);
 
   // 4. Points drawn from the posterior (systematic resampling of the weighted samples).
   {
@@ -392,7 +400,7 @@ CampaignResult Campaign::run() {
     run_points("posterior", draws);
   }
   s = fit(&zoom);
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404);
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404, nu);
 
   // 5. The best fit, run on every seed with its curves.
   const size_t best = points_.size();

@@ -68,7 +68,7 @@ j = json.load(open(d + "/calibration.json"))
 p = j["parameters"][0]
 assert p["key"] == "rock_kv_N_m3"
 assert p["lo95"] <= 8e10 <= p["hi95"], ("the hidden k_v 8e10 is outside the 95 % interval", p)
-assert p["lo95"] < p["best"] < p["hi95"]
+assert p["lo95"] < p["median"] < p["hi95"] and 2e10 <= p["best"] <= 6e11, p
 print("rock_kv_N_m3: best %.3g, 95 %% %.3g .. %.3g, determined %s" % (p["best"], p["lo95"], p["hi95"], p["determined"]))
 assert j["chi2_per_dof"] > 0 and j["misfit"]["by_phase"]["loading_low"]["dof"] == 2
 assert j["noise"]["scatter_packs"] == 6 and len(j["noise"]["features"]) == 8

@@ -12,8 +12,9 @@
 namespace ballast::sim {
 
 double FreeParameter::value(double u) const {
-  if (log_scale) return std::exp(std::log(min) + u * (std::log(max) - std::log(min)));
-  return min + u * (max - min);
+  // Clamped: exp(log(max)) may round a hair above max, which the key's own range could refuse.
+  const double v = log_scale ? std::exp(std::log(min) + u * (std::log(max) - std::log(min))) : min + u * (max - min);
+  return std::clamp(v, min, max);
 }
 
 double FreeParameter::unit(double v) const {

@@ -10,6 +10,7 @@
 #   bash scripts/fuzz.sh --build-only       configure and build build-fuzz/ (the sanitizer test suite
 #                                           runs there too: scripts/test-all.sh --sanitize)
 #   BALLAST_FUZZ_NO_BUILD=1 bash scripts/fuzz.sh 600   run the targets already built
+#   BALLAST_FUZZ_SEED=1 bash scripts/fuzz.sh 20         libFuzzer's random seed fixed (CI: the same mutations every run)
 # The corpus grows in build-fuzz/fuzz/corpus/<target>/ and is reused by later runs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -51,7 +52,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/corpus/$t" "$work/seeds/$t"
   log=$work/logs/$t.log
   set +e
-  "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=65536 \
+  "$exe" -max_total_time="$seconds" ${BALLAST_FUZZ_SEED:+-seed=$BALLAST_FUZZ_SEED} -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$work/findings/$t-" "$work/corpus/$t" "$work/seeds/$t" > "$log" 2>&1
   rc=$?
   set -e

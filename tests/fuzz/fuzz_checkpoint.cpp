@@ -6,24 +6,12 @@
 #include <string>
 
 #include "ballast/sim/checkpoint.h"
+#include "ballast/sim/fnv1a.h"
 #include "fuzz_sim_support.h"
-
-namespace {
-
-std::uint64_t fnv1a(const uint8_t* p, size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
-  const std::uint64_t sum = fnv1a(data, size);
+  const std::uint64_t sum = ballast::sim::fnv1a(std::string_view(reinterpret_cast<const char*>(data), size));
   bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   const std::string path = ballast::fuzz::as_file(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), "bin");
   ballast::fuzz::only_input_errors([&] { ballast::sim::read_checkpoint(path); });

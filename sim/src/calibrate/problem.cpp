@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ballast/sim/config/checked_table.h"
+#include "ballast/sim/fnv1a.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
@@ -57,23 +58,11 @@ std::vector<std::string> CalibrationProblem::feature_names() const {
 
 std::size_t CalibrationProblem::feature_count() const { return features().size(); }
 
-namespace {
-
-std::string fnv_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-}  // namespace
-
 std::string CalibrationProblem::pack_fingerprint() const {
   HummelSettings s = settings;
   s.peak_forces_N = {1.0};
   nlohmann::json j = {{"settings", hummel_schema(s).echo()}, {"rock_count", rock_count}, {"shapes_file", shapes_file}};
-  return fnv_hex(j.dump());
+  return fnv1a_hex(j.dump());
 }
 
 std::string CalibrationProblem::fingerprint() const {
@@ -88,7 +77,7 @@ std::string CalibrationProblem::fingerprint() const {
   j["shapes_file"] = shapes_file;
   for (const auto& p : parameters) j["parameters"].push_back({p.key, p.min, p.max, p.log_scale});
   j["features"] = feature_names();
-  return fnv_hex(j.dump());
+  return fnv1a_hex(j.dump());
 }
 
 void prepare_recording(RecordingInput& r, const FeatureSpec& spec, double psd_noise_percent) {

@@ -1,4 +1,5 @@
 #include "ballast/sim/checkpoint.h"
+#include "ballast/sim/fnv1a.h"
 
 #include <cstring>
 #include <map>
@@ -12,15 +13,6 @@ namespace ballast::sim {
 namespace {
 
 constexpr char kMagic[] = "BALLAST-CHECKPOINT";
-
-std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(p[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 class Out {
  public:
@@ -183,7 +175,7 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
     }
   }
   std::string bytes = os.str();
-  const std::uint64_t sum = fnv1a(bytes.data(), bytes.size());
+  const std::uint64_t sum = fnv1a(std::string_view(bytes.data(), bytes.size()));
   bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   io::write_file_atomically(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
@@ -204,7 +196,7 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - sizeof stored, sizeof stored);
   bytes.resize(bytes.size() - sizeof stored);
-  if (fnv1a(bytes.data(), bytes.size()) != stored)
+  if (fnv1a(std::string_view(bytes.data(), bytes.size())) != stored)
     throw InputError(path + ": the checkpoint is damaged (its checksum does not match its contents)");
   In in(bytes, path);
   for (size_t i = 0; i < sizeof(kMagic) - 1; ++i) in.pod<char>();

@@ -1,4 +1,5 @@
 #include "ballast/sim/run/run_scene.h"
+#include "ballast/sim/fnv1a.h"
 
 #include <omp.h>
 
@@ -22,15 +23,6 @@ bool finished(const Simulation& sim, const EndCondition& end) {
       w.energy.kinetic_J < end.kinetic_below_J)
     return true;
   return false;
-}
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 }  // namespace

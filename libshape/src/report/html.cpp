@@ -1,6 +1,16 @@
 #include "ballast/shape/report/html.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace ballast::report {
+
+std::string number_cell(double v, int significant) {
+  if (!std::isfinite(v)) return "-";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", significant, v);
+  return b;
+}
 
 std::string html_escape(std::string_view text) {
   std::string out;

@@ -379,7 +379,7 @@ CampaignResult Campaign::run() {
     const double w = 0.1 * (zoom.hi[d] - zoom.lo[d]);
     trusted.lo[d] = std::max(0.0, zoom.lo[d] - w), trusted.hi[d] = std::min(1.0, zoom.hi[d] + w);
   }
-  if (!s.quadratic() || points_.size() == 0) trusted = unit;
+  if (!s.quadratic()) trusted = unit;
   post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 303, nu);
 
   // 4. Points drawn from the posterior (systematic resampling of the weighted samples).

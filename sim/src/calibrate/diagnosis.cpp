@@ -71,7 +71,7 @@ namespace {
 // best fit; the drop of χ² along r - a Δ for the best a in [0, 3] (a = 1 is the screening setting).
 ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, const Candidate& c, const TaskRunner& runner) {
   ScreenResult s;
-  s.name = c.name;
+  s.candidate = c;
   const CalibrationProblem p = with_candidate(base, c);
   const PointRecord& bp = b.points[b.best_point];
   std::vector<double> values = bp.values;
@@ -148,15 +148,14 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   for (size_t i : order) {
     say("refit with " + candidates[i].name);
     const CalibrationProblem p = with_candidate(base, candidates[i]);
-    d.refits.emplace_back(candidates[i].name, run_campaign(p, runners("refit_" + candidates[i].name, p)));
+    d.refits.emplace_back(candidates[i], run_campaign(p, runners("refit_" + candidates[i].name, p)));
     const double drop = chi_base - chi2_of(d.refits.back().second);
     if (drop > s.significance_drop && drop > best_drop) {
       best_drop = drop;
       d.mechanism = candidates[i].name;
     }
   }
-  for (const auto& [name, r] : d.refits)
-    if (name == d.mechanism) best = &r;
+  if (const auto* answer = refit_of(d, d.mechanism)) best = &answer->second;
   if (best) {
     d.verdict = "mechanism";
     d.misfit_after = chi2_per_dof_of(*best);
@@ -177,6 +176,12 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   return d;
 }
 
+const std::pair<Candidate, CampaignResult>* refit_of(const Diagnosis& d, const std::string& name) {
+  for (const auto& r : d.refits)
+    if (r.first.name == name) return &r;
+  return nullptr;
+}
+
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
   nlohmann::json j;
   j["verdict"] = d.verdict;
@@ -185,15 +190,17 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
   j["misfit_after"] = d.misfit_after;
   j["located"] = d.located;
   j["notes"] = d.notes;
-  const auto cands = hummel_candidates();
   for (const auto& s : d.screening) {
-    nlohmann::json e = {{"candidate", s.name}, {"ok", s.ok}, {"chi2_drop_linear", s.chi2_drop}, {"step", s.step}};
+    const Candidate& c = s.candidate;
+    nlohmann::json e = {{"candidate", c.name},          {"ok", s.ok},
+                        {"chi2_drop_linear", s.chi2_drop}, {"step", s.step},
+                        {"physics", c.physics},          {"parameter", c.parameter.key},
+                        {"screen_value", c.screen_value}};
     if (!s.ok) e["error"] = s.error;
-    for (const auto& c : cands)
-      if (c.name == s.name) e["physics"] = c.physics, e["parameter"] = c.parameter.key, e["screen_value"] = c.screen_value;
     j["screening"].push_back(e);
   }
-  for (const auto& [name, r] : d.refits) {
+  for (const auto& [c, r] : d.refits) {
+    const std::string& name = c.name;
     nlohmann::json e = {{"candidate", name}, {"misfit", r.misfit}};
     for (const auto& p : r.parameters) e["parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}, {"determined", p.determined}});
     e["chi2_drop"] = d.baseline.misfit["total"]["chi2"].get<double>() - r.misfit["total"]["chi2"].get<double>();

@@ -24,12 +24,7 @@ namespace fs = std::filesystem;
 namespace ballast::cli {
 namespace {
 
-std::string num(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "-";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
+std::string num(double v, int digits = 3) { return report::number_cell(v, digits); }
 
 void write_report(const std::string& dir, const nlohmann::json& j) {
   std::ostringstream body;
@@ -116,10 +111,8 @@ int run(Args& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json timing = {{"wall_s", wall}, {"threads", threads}};
   output::write_calibration_outputs(dir + "/baseline", base, d.baseline, BALLAST_VERSION, timing);
-  const auto cands = sim::hummel_candidates();
-  for (const auto& [name, r] : d.refits)
-    for (const auto& c : cands)
-      if (c.name == name) output::write_calibration_outputs(dir + "/refit_" + name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
+  for (const auto& [c, r] : d.refits)
+    output::write_calibration_outputs(dir + "/refit_" + c.name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
   nlohmann::json j = sim::to_json(d, base);
   j["report"] = "report.html";
   j["tool"] = std::string("ballast diagnose ") + BALLAST_VERSION;
@@ -127,7 +120,7 @@ int run(Args& args) {
   write_report(dir, j);
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)
-    std::printf("screen %-20s chi2 drop %s%s\n", s.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
+    std::printf("screen %-20s chi2 drop %s%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
   std::printf("verdict: %s%s; misfit chi2/dof %.3g before, %.3g after\n", d.verdict.c_str(),
               d.mechanism.empty() ? "" : (" (" + d.mechanism + ")").c_str(), d.misfit_before, d.misfit_after);
   std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s)\n", dir.c_str(), wall);

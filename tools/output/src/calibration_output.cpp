@@ -15,12 +15,7 @@ namespace fs = std::filesystem;
 namespace ballast::output {
 namespace {
 
-std::string num(double v, int digits = 4) {
-  if (!std::isfinite(v)) return "-";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
+std::string num(double v, int digits = 4) { return report::number_cell(v, digits); }
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf", "#7f7f7f"};
 

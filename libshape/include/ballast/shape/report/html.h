@@ -8,6 +8,8 @@
 namespace ballast::report {
 
 std::string html_escape(std::string_view text);
+// A number for a table cell: `significant` digits (printf %g), "-" when it is not finite.
+std::string number_cell(double v, int significant = 4);
 
 // A whole page: <!DOCTYPE html>, UTF-8, the style sheet, `body` as given. A small inline script
 // marks the page as loaded and counts script errors (data-js-errors on <html>) for headless checks.

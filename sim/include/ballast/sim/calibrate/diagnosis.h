@@ -40,7 +40,7 @@ std::vector<Candidate> hummel_candidates();
 CalibrationProblem with_candidate(const CalibrationProblem& base, const Candidate& c);
 
 struct ScreenResult {
-  std::string name;
+  Candidate candidate;
   bool ok = false;
   std::string error;
   double chi2_drop = 0.0;  // the largest drop a step along Δ could give (linear)
@@ -57,7 +57,7 @@ struct DiagnosisSettings {
 struct Diagnosis {
   CampaignResult baseline;
   std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
-  std::vector<std::pair<std::string, CampaignResult>> refits;  // refitted candidates
+  std::vector<std::pair<Candidate, CampaignResult>> refits;  // refitted candidates
   std::string verdict;       // "mechanism", "none" or "unexplained"
   std::string mechanism;     // the named candidate (verdict "mechanism")
   nlohmann::json located;    // phases and features whose misfit is significant at the baseline
@@ -77,5 +77,7 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log = {});
 
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base);
+// The refit of the named candidate (null when it was not refitted).
+const std::pair<Candidate, CampaignResult>* refit_of(const Diagnosis& d, const std::string& name);
 
 }  // namespace ballast::sim

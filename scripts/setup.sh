@@ -11,7 +11,7 @@ packages=(
   voro++-dev nlohmann-json3-dev libomp-dev libtomlplusplus-dev
   libjs-three
   gnuplot-nox chromium chromium-driver
-  libnlopt-dev libopenmpi-dev openmpi-bin
+  libnlopt-dev libnlopt-cxx-dev libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev
 )
 

@@ -12,6 +12,14 @@ target_compile_definitions(test_shape PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE
                                               BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE})
 ballast_target_defaults(test_shape)
+# PCL's own PCD reader and writer are the oracle of scan/test_read_pcd.cpp (the library reads PCD itself).
+if(NOT TARGET MPI::MPI_C)
+  add_library(MPI::MPI_C INTERFACE IMPORTED)
+endif()
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+target_include_directories(test_shape SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_shape PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(test_shape PRIVATE ${PCL_LIBRARIES})
 catch_discover_tests(test_shape PROPERTIES LABELS unit SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE})
 
 # End-to-end tests of the command line (shell scripts driving build/bin/ballast).

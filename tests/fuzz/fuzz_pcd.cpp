@@ -1,4 +1,4 @@
-// PCD point clouds: our header and data check (scan::check_pcd), then PCL, through the scan reader.
+// PCD point clouds: our own reader (scan/read_pcd.h: the header and data check, then the decoding), through the scan reader.
 #include "ballast/shape/scan/read_mesh.h"
 #include "fuzz_support.h"
 

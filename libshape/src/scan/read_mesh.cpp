@@ -18,6 +18,7 @@
 #include "ballast/shape/io/obj.h"
 #include "ballast/shape/io/off.h"
 #include "ballast/shape/io/stl.h"
+#include "ballast/shape/scan/read_pcd.h"
 #include "ballast/shape/scan/read_point_cloud.h"
 
 namespace ballast::scan {

@@ -3,7 +3,6 @@
 
 #include <pcl/console/print.h>
 #include <pcl/features/normal_3d.h>
-#include <pcl/io/pcd_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -12,10 +11,6 @@
 #include <cmath>
 #include <filesystem>
 
-#include "ballast/shape/io/input_file.h"
-#include "ballast/shape/io/io_error.h"
-#include "ballast/shape/scan/pcd_header.h"
-
 namespace ballast::scan {
 
 namespace {
@@ -23,31 +18,6 @@ namespace {
 // for the whole program (its verbosity is process-wide).
 [[maybe_unused]] const bool kPclSilenced = (pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS), true);
 }  // namespace
-
-TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings) {
-  // PCL trusts the header (it allocates what POINTS claims, and crashes on a header without fields):
-  // our own check of the header and the data comes first (pcd_header.h).
-  check_pcd(path, io::read_input_file(path));
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  if (reader.read(path, blob, origin, orientation, version) < 0 || blob.data.empty())
-    throw io::IoError(path + ": cannot read as PCD (expected a PCD header with FIELDS x y z and a DATA section)");
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  TriangleMesh mesh;
-  int bad = 0;
-  for (const auto& p : cloud.points) {
-    const Vec3 v(p.x, p.y, p.z);
-    if (v.allFinite()) mesh.vertices.push_back(v);
-    else ++bad;
-  }
-  if (bad) warnings.push_back(std::to_string(bad) + " points with NaN or infinite coordinates skipped");
-  if (mesh.vertices.empty()) throw io::IoError(path + ": no finite points in the PCD file");
-  return mesh;
-}
 
 namespace {
 

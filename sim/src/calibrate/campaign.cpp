@@ -121,7 +121,10 @@ Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trust
     double sum = 0, sum2 = 0;
     const double top = log_like(best);
     for (size_t i = 0; i < kPosteriorSamples; ++i) sum += post.w[i] = std::exp(log_like(chi[i]) - top);
-    for (double& w : post.w) sum2 += (w /= sum) * w;
+    for (double& w : post.w) {
+      w /= sum;
+      sum2 += w * w;
+    }
     post.ess = 1.0 / sum2;
     post.box = box;
     if (post.ess >= 0.02 * kPosteriorSamples || iter == 4) break;

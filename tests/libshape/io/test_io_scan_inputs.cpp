@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <random>
 
-#include "ballast/shape/scan/pcd_header.h"
+#include "ballast/shape/scan/read_pcd.h"
 #include "ballast/shape/scan/read_mesh.h"
 #include "test_io_support.h"
 
@@ -37,7 +37,7 @@ std::string le32(uint32_t x) {
 
 }  // namespace
 
-TEST_CASE("scan io: a PCD that is not one is refused by our header check before PCL sees it", "[io][scan]") {
+TEST_CASE("scan io: a PCD that is not one is refused by our header check", "[io][scan]") {
   TempDir dir;
   CHECK_THAT(read_error(dir.write("hello.pcd", "hello\n")), Contains("hello.pcd:1") && Contains("not a PCD file"));
   std::mt19937 rng(17);
@@ -84,7 +84,7 @@ TEST_CASE("scan io: a PCD header claiming 10^9 points is refused without allocat
              Contains("cut_packed.pcd:8") && Contains("truncated"));
 }
 
-TEST_CASE("scan io: valid PCD files (ascii, binary, organised) still read, through PCL", "[io][scan]") {
+TEST_CASE("scan io: valid PCD files (ascii, binary, organised) still read", "[io][scan]") {
   TempDir dir;
   const auto ascii =
       scan::read_scan_file(dir.write("ok.pcd", "# .PCD v0.7\n" + kPcdHead +

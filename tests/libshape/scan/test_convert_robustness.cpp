@@ -272,7 +272,7 @@ TEST_CASE("convert: a point cloud with 5 % outliers", "[convert]") {
   CHECK(r.polyhedron.num_faces() == s.truth.num_faces());
   CHECK(test::volume_error(r, s) <= 0.03);
 
-  // The same points as PCD (through PCL) and as a PLY without faces.
+  // The same points as PCD and as a PLY without faces.
   std::ostringstream pcd;
   pcd.precision(9);
   pcd << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << n << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "

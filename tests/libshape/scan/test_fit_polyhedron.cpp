@@ -230,7 +230,7 @@ TEST_CASE("drop_small_and_extra_faces: under min_face_fraction, then down to max
   // A corner cut with legs a makes an equilateral triangle of side a sqrt(2): area a^2 sqrt(3) / 2.
   // The box's surface is 0.0108 m^2, so a 3 mm cut is 0.072 % of it and a 10 mm cut 0.8 %.
   std::vector<Plane> cuts = {corner_cut(0.003)};
-  for (const Vec3 s : {Vec3(-1, 1, 1), Vec3(1, -1, 1)}) {  // two more corners, 10 and 12 mm cuts
+  for (const Vec3& s : {Vec3(-1, 1, 1), Vec3(1, -1, 1)}) {  // two more corners, 10 and 12 mm cuts
     const Vec3 n = s.normalized();
     const Vec3 c = kCentre + s.cwiseProduct(kHalf);
     cuts.push_back({n, n.dot(c) - (s.x() < 0 ? 0.010 : 0.012) / std::sqrt(3.0)});

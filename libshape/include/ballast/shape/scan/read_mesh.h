@@ -2,7 +2,7 @@
 // OBJ and OFF through the shape readers' mesh functions (io::read_obj_mesh, io::read_off_mesh: the same
 // files are refused as by `ballast info`), PLY ascii/binary with extra properties and elements parsed
 // here; assimp only for the other formats it knows (.3ds .dae .gltf .glb .fbx). Point clouds: PCD
-// through PCL after our own check (pcd_header.h), PLY without faces, XYZ text here. Every count a file
+// by our own reader (read_pcd.h), PLY without faces, XYZ text here. Every count a file
 // announces is checked against its bytes before anything is allocated, and coordinates must lie within
 // +-io::kMaxCoordinate (docs/formats.md). Known defects are repaired, each with a warning: a binary STL
 // whose header lies about its triangle count (the size decides), PLY headers with CR-only or CRLF line

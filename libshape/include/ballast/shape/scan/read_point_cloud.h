@@ -1,5 +1,5 @@
-// Point clouds through PCL (kept in its own translation unit: PCL headers are heavy): reading PCD,
-// statistical outlier removal and normal estimation.
+// Point clouds through PCL (kept in its own translation unit: PCL headers are heavy): outlier removal
+// and normal estimation. PCD files are read by our own reader (read_pcd.h).
 #pragma once
 #include <string>
 #include <vector>
@@ -7,9 +7,6 @@
 #include "ballast/shape/scan/scan_mesh.h"
 
 namespace ballast::scan {
-
-// The points (and normals, if the file has them) of a PCD file. io::IoError naming the file on failure.
-TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings);
 
 // Outlier removal, then normals by PCA of k neighbours (PCL NormalEstimation), turned away from the
 // centroid. A point is an outlier if it is isolated (its mean distance to its k nearest neighbours

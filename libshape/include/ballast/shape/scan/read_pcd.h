@@ -1,6 +1,8 @@
-// Our own check of a PCD file (Point Cloud Library's format, v0.6/v0.7), run before PCL sees it: PCL's
-// reader trusts its header (it allocates POINTS x point size before reading, and crashes on a header
-// without fields), so every file is checked here first, and only a file that passes goes to PCL.
+// Our own reader of PCD files (Point Cloud Library's format, v0.6/v0.7). PCL's reader is not used: it
+// trusts its header (it allocates POINTS x point size before reading, crashes on a header without
+// fields, and read past its buffer on files our checks passed, found by tests/fuzz/fuzz_pcd.cpp). The
+// whole file is checked first (check_pcd), then x, y and z are decoded from the checked layout; the
+// points agree bit for bit with PCL's on files PCL writes (tests/libshape/scan/test_read_pcd.cpp).
 //
 // Accepted: '#' comment lines and blank lines; then, in this order, VERSION (optional), FIELDS, SIZE,
 // TYPE, COUNT (optional, default 1 each), WIDTH, HEIGHT (optional, default 1), VIEWPOINT (optional, 7
@@ -13,6 +15,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "ballast/shape/scan/scan_mesh.h"
 
 namespace ballast::scan {
 
@@ -34,5 +38,12 @@ struct PcdHeader {
 
 // The header of `bytes` (the whole file), checked against its data; io::IoError "path:line: what" else.
 PcdHeader check_pcd(const std::string& path, const std::string& bytes);
+
+// The points of the PCD file `path` (its bytes read through io::read_input_file, with its limits).
+// Points with a NaN or infinite coordinate are skipped with one warning; none left is an io::IoError.
+TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings);
+
+// The same from the file's bytes (`path` only names it in messages).
+TriangleMesh read_pcd_bytes(const std::string& path, const std::string& bytes, std::vector<std::string>& warnings);
 
 }  // namespace ballast::scan

@@ -1,7 +1,9 @@
-#include "ballast/shape/scan/pcd_header.h"
+#include "ballast/shape/scan/read_pcd.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cstring>
+#include <limits>
 #include <string_view>
 
 #include "ballast/shape/io/input_file.h"
@@ -69,8 +71,8 @@ std::uint32_t get_u32(const std::string& bytes, size_t at) {
 
 namespace {
 
-// Walks an LZF stream (the format PCL's binary_compressed uses) without unpacking it: PCL crashed on
-// streams whose back references or runs do not fit (found by tests/fuzz/fuzz_pcd.cpp). A control byte
+// Walks an LZF stream (the format of PCD's binary_compressed) without unpacking it: every run and back
+// reference must fit, so that unpack_lzf below cannot go out of bounds. A control byte
 // below 32 starts a literal run of that many plus one bytes; otherwise its top three bits (7: plus the
 // next byte) plus two are a copy's length, its low five bits and the next byte its distance minus one.
 void check_lzf(const std::string& where, const std::string& bytes, std::uint64_t start, std::uint64_t size,
@@ -125,8 +127,7 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
       if (stage < 0) in.fail("no PCD header: expected lines FIELDS, SIZE, TYPE, WIDTH, POINTS and DATA");
       in.fail("unexpected end of the header, expected a DATA line (ascii, binary or binary_compressed)");
     }
-    // PCL reads the header as C strings: a NUL or another control byte in it made PCL use freed memory
-    // (found by tests/fuzz/fuzz_pcd.cpp), so the header must be text.
+    // The header is text: a NUL or another control byte in it is a binary file, not a PCD header.
     for (const char c : line)
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\r')
         in.fail("a control byte in the header, expected text lines");
@@ -143,7 +144,7 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
       in.fail("'" + std::string(key) +
               "' out of order or repeated, expected the order VERSION FIELDS SIZE TYPE "
               "COUNT WIDTH HEIGHT VIEWPOINT POINTS DATA");
-    // PCL needs FIELDS, then SIZE, then TYPE, before anything that depends on them.
+    // FIELDS, then SIZE, then TYPE, before anything that depends on them.
     if (index > 1 && h.fields.empty()) in.fail("'" + std::string(key) + "' before FIELDS");
     if (index > 2 && !has_size) in.fail("'" + std::string(key) + "' before SIZE");
     if (index > 3 && !has_type) in.fail("'" + std::string(key) + "' before TYPE");
@@ -203,7 +204,7 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
     } else if (key == "DATA") {
       if (n != 1 || (tokens[1] != "ascii" && tokens[1] != "binary" && tokens[1] != "binary_compressed"))
         in.fail("DATA: expected ascii, binary or binary_compressed");
-      if (!has_width || !has_points) in.fail("no WIDTH or no POINTS line before DATA (PCL needs both)");
+      if (!has_width || !has_points) in.fail("no WIDTH or no POINTS line before DATA (a PCD file needs both)");
       h.data = std::string(tokens[1]);
     }
   }
@@ -255,8 +256,8 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
                         " bytes cannot unpack to " + std::to_string(uncompressed) + " (corrupt sizes)");
     check_lzf(where, bytes, h.data_offset + 8, compressed, uncompressed);
   } else {
-    // PCL skips empty lines and reads every other line as one point, so each of the first POINTS
-    // non-empty lines must hold exactly the header's number of values.
+    // Empty lines are skipped (as PCL does) and every other line is one point, so each of the first
+    // POINTS non-empty lines must hold exactly the header's number of values.
     std::uint64_t seen = 0;
     while (seen < h.points) {
       if (!in.next(line))
@@ -274,6 +275,111 @@ PcdHeader check_pcd(const std::string& path, const std::string& bytes) {
     }
   }
   return h;
+}
+
+namespace {
+
+// Unpacks an LZF stream that check_lzf accepted into exactly `unpacked` bytes.
+std::string unpack_lzf(const std::string& bytes, std::uint64_t start, std::uint64_t size, std::uint64_t unpacked) {
+  const auto* in = reinterpret_cast<const unsigned char*>(bytes.data()) + start;
+  std::string out(unpacked, '\0');
+  std::uint64_t ip = 0, op = 0;
+  while (ip < size) {
+    const unsigned ctrl = in[ip++];
+    if (ctrl < 32) {
+      const std::uint64_t len = ctrl + 1;
+      std::memcpy(out.data() + op, in + ip, len);
+      ip += len;
+      op += len;
+    } else {
+      std::uint64_t len = ctrl >> 5;
+      if (len == 7) len += in[ip++];
+      const std::uint64_t back = ((ctrl & 0x1fu) << 8) + in[ip++] + 1;
+      len += 2;
+      for (std::uint64_t i = 0; i < len; ++i, ++op) out[op] = out[op - back];  // may overlap: byte by byte
+    }
+  }
+  return out;
+}
+
+float float_at(const char* p) {
+  float x;
+  std::memcpy(&x, p, sizeof x);  // PCD's binary data is little-endian, as this machine
+  return x;
+}
+
+}  // namespace
+
+TriangleMesh read_pcd_bytes(const std::string& path, const std::string& bytes, std::vector<std::string>& warnings) {
+  const PcdHeader h = check_pcd(path, bytes);
+  // Where x, y and z sit: their byte offsets in a point (binary), their offsets in a field-by-field
+  // layout (binary_compressed stores each field's values for all points together), their token index
+  // (ascii).
+  std::size_t byte_offset[3] = {}, column_offset[3] = {}, token[3] = {};
+  {
+    std::size_t bytes_before = 0, values_before = 0;
+    for (const PcdField& f : h.fields) {
+      const int axis = f.name == "x" ? 0 : f.name == "y" ? 1 : f.name == "z" ? 2 : -1;
+      if (axis >= 0) {
+        byte_offset[axis] = bytes_before;
+        column_offset[axis] = bytes_before * h.points;
+        token[axis] = values_before;
+      }
+      bytes_before += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
+      values_before += static_cast<std::size_t>(f.count);
+    }
+  }
+  TriangleMesh mesh;
+  mesh.vertices.reserve(h.points);
+  std::uint64_t bad = 0;
+  auto add = [&](float x, float y, float z) {
+    const Vec3 v(x, y, z);
+    if (v.allFinite()) mesh.vertices.push_back(v);
+    else ++bad;
+  };
+  if (h.data == "binary") {
+    const char* data = bytes.data() + h.data_offset;
+    for (std::uint64_t i = 0; i < h.points; ++i) {
+      const char* point = data + i * h.point_bytes;
+      add(float_at(point + byte_offset[0]), float_at(point + byte_offset[1]), float_at(point + byte_offset[2]));
+    }
+  } else if (h.data == "binary_compressed") {
+    const std::string data =
+        unpack_lzf(bytes, h.data_offset + 8, get_u32(bytes, h.data_offset), h.points * h.point_bytes);
+    for (std::uint64_t i = 0; i < h.points; ++i)
+      add(float_at(data.data() + column_offset[0] + 4 * i), float_at(data.data() + column_offset[1] + 4 * i),
+          float_at(data.data() + column_offset[2] + 4 * i));
+  } else {
+    // check_pcd has seen that each of the first POINTS non-empty lines holds the right number of numbers.
+    std::size_t pos = h.data_offset;
+    std::vector<std::string_view> tokens;
+    for (std::uint64_t seen = 0; seen < h.points;) {
+      std::size_t end = bytes.find('\n', pos);
+      if (end == std::string::npos) end = bytes.size();
+      const std::string_view line(bytes.data() + pos, end - pos);
+      pos = end + 1;
+      if (line.empty()) continue;
+      tokens = split(line);
+      float xyz[3];
+      for (int a = 0; a < 3; ++a) {
+        std::string_view t = tokens[token[a]];
+        if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+        // float directly, correctly rounded (as PCL's stream extraction); the check accepted it as a number
+        const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), xyz[a]);
+        if (ec == std::errc::result_out_of_range) xyz[a] = static_cast<float>(*io::parse_double(t));  // inf or 0
+        else if (ec != std::errc()) xyz[a] = std::numeric_limits<float>::quiet_NaN();
+      }
+      add(xyz[0], xyz[1], xyz[2]);
+      ++seen;
+    }
+  }
+  if (bad) warnings.push_back(std::to_string(bad) + " points with NaN or infinite coordinates skipped");
+  if (mesh.vertices.empty()) throw io::IoError(path + ": no finite points in the PCD file");
+  return mesh;
+}
+
+TriangleMesh read_pcd(const std::string& path, std::vector<std::string>& warnings) {
+  return read_pcd_bytes(path, io::read_input_file(path), warnings);
 }
 
 }  // namespace ballast::scan

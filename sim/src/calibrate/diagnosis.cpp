@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ballast/sim/calibrate/statistics.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
@@ -67,12 +68,68 @@ nlohmann::json locate(const CalibrationProblem& p, const CampaignResult& r) {
 
 namespace {
 
+// The base parameters' effect at the baseline's best fit, per unit of each parameter's unit interval:
+// one run per seed with parameter j moved by kJacobianStep of its range (inwards at a bound), the
+// difference of the seed means over the step (common random numbers). Also where each may move: the
+// box [-u_j, 1 - u_j] around its best unit value u_j.
+constexpr double kJacobianStep = 0.1;
+
+struct Nuisance {
+  Eigen::MatrixXd jacobian;     // n features x p base parameters
+  Eigen::VectorXd lo, hi;       // the box of the parameters' steps, in unit-interval units
+  bool ok = true;
+  std::string error;
+};
+
+Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, const TaskRunner& runner) {
+  Nuisance nu;
+  const PointRecord& bp = b.points[b.best_point];
+  const size_t n = b.recording_features.size(), np = base.parameters.size();
+  nu.jacobian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(np));
+  nu.lo.resize(static_cast<Eigen::Index>(np));
+  nu.hi.resize(static_cast<Eigen::Index>(np));
+  std::vector<EvaluationTask> tasks;
+  std::vector<double> steps;
+  for (size_t j = 0; j < np; ++j) {
+    const FreeParameter& q = base.parameters[j];
+    const double u = std::clamp(q.unit(bp.values[j]), 0.0, 1.0);
+    nu.lo[static_cast<Eigen::Index>(j)] = -u;
+    nu.hi[static_cast<Eigen::Index>(j)] = 1.0 - u;
+    const double h = u + kJacobianStep <= 1.0 ? kJacobianStep : -kJacobianStep;
+    steps.push_back(h);
+    std::vector<double> values = bp.values;
+    values[j] = q.value(u + h);
+    for (auto seed : base.seeds) tasks.push_back({values, seed, false});
+  }
+  std::vector<EvaluationResult> res;
+  runner(tasks, res, [](size_t) {});
+  const size_t seeds = base.seeds.size();
+  for (size_t j = 0; j < np; ++j)
+    for (size_t k = 0; k < seeds; ++k) {
+      const EvaluationResult& x = res[j * seeds + k];
+      if (!x.ok) {
+        nu.ok = false;
+        nu.error = x.error;
+        return nu;
+      }
+      for (size_t f = 0; f < n; ++f)
+        nu.jacobian(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) +=
+            (x.features[f] - bp.mean_features[f]) / (double(seeds) * steps[j]);
+    }
+  return nu;
+}
+
 // The screening of one candidate: Δ = its features' seed mean minus the baseline's at the baseline's
-// best fit; the drop of χ² along r - a Δ for the best a in [0, 3] (a = 1 is the screening setting).
-ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, const Candidate& c, const TaskRunner& runner) {
+// best fit. Its score is the drop of χ² that a step a·Δ (a in [0, 3]) gives when the base parameters
+// may move too, in the linear model r ≈ J b + a Δ (J: base_jacobian, b within the parameters' box):
+// min over b of χ²(r - J b) minus min over (a, b) of χ²(r - J b - a Δ). Without b a mechanism whose
+// effect the base parameters have absorbed (a stiffer press frame looks like a softer sample) scores
+// low at the baseline, which had moved to absorb it; with b, only the part of Δ the base parameters
+// cannot make counts, and it counts fully. The fixed-base score (b = 0) is kept for comparison.
+ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, const Candidate& c, const Nuisance& nu,
+                    const TaskRunner& runner) {
   ScreenResult s;
   s.candidate = c;
-  const CalibrationProblem p = with_candidate(base, c);
   const PointRecord& bp = b.points[b.best_point];
   std::vector<double> values = bp.values;
   values.push_back(c.screen_value);
@@ -92,13 +149,29 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   for (size_t f = 0; f < n; ++f) d[f] -= bp.mean_features[f], r[f] = b.recording_features[f] - bp.mean_features[f];
   const Eigen::Map<const Eigen::MatrixXd> sigma(b.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-  const Eigen::VectorXd wd = llt.solve(d);
-  const double dd = d.dot(wd), dr = r.dot(wd);
-  const double chi0 = r.dot(llt.solve(r));
-  double a = dd > 0 ? std::clamp(dr / dd, 0.0, 3.0) : 0.0;
-  const Eigen::VectorXd ra = r - a * d;
-  s.step = a;
-  s.chi2_drop = chi0 - ra.dot(llt.solve(ra));
+  const Eigen::MatrixXd L = llt.matrixL();
+  auto whiten = [&](const Eigen::MatrixXd& m) -> Eigen::MatrixXd { return L.triangularView<Eigen::Lower>().solve(m); };
+  const Eigen::VectorXd wr = whiten(r), wd = whiten(d);
+  // Fixed base: the best a alone.
+  {
+    const double dd = wd.squaredNorm(), dr = wd.dot(wr);
+    const double a = dd > 0 ? std::clamp(dr / dd, 0.0, 3.0) : 0.0;
+    s.chi2_drop_fixed_base = wr.squaredNorm() - (wr - a * wd).squaredNorm();
+    s.step_fixed_base = a;
+  }
+  const Eigen::Index np = nu.jacobian.cols();
+  const Eigen::MatrixXd wj = whiten(nu.jacobian);
+  Eigen::VectorXd x0, x1;
+  const double without = stats::box_least_squares(wj, wr, nu.lo, nu.hi, x0);
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(n), np + 1);
+  A << wj, wd;
+  Eigen::VectorXd lo(np + 1), hi(np + 1);
+  lo << nu.lo, 0.0;
+  hi << nu.hi, 3.0;
+  const double with = stats::box_least_squares(A, wr, lo, hi, x1);
+  s.chi2_drop = std::max(0.0, without - with);
+  s.step = x1[np];
+  s.base_shift.assign(x1.data(), x1.data() + np);
   s.delta.assign(d.data(), d.data() + n);
   s.ok = true;
   return s;
@@ -133,10 +206,13 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
 
   std::vector<size_t> order;
+  say("the base parameters' effect at the baseline's best fit");
+  const Nuisance nu = base_jacobian(base, d.baseline, runners("screen_base", base));
+  if (!nu.ok) throw SimError("diagnose: a run of the base parameters' effect failed: " + nu.error);
   for (size_t i = 0; i < candidates.size(); ++i) {
     say("screening " + candidates[i].name);
     const CalibrationProblem p = with_candidate(base, candidates[i]);
-    d.screening.push_back(screen(base, d.baseline, candidates[i], runners("screen_" + candidates[i].name, p)));
+    d.screening.push_back(screen(base, d.baseline, candidates[i], nu, runners("screen_" + candidates[i].name, p)));
     if (d.screening.back().ok && d.screening.back().chi2_drop > s.screen_threshold) order.push_back(i);
   }
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d.screening[a].chi2_drop > d.screening[b].chi2_drop; });
@@ -194,6 +270,8 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     const Candidate& c = s.candidate;
     nlohmann::json e = {{"candidate", c.name},          {"ok", s.ok},
                         {"chi2_drop_linear", s.chi2_drop}, {"step", s.step},
+                        {"base_shift_unit", s.base_shift},
+                        {"chi2_drop_fixed_base", s.chi2_drop_fixed_base}, {"step_fixed_base", s.step_fixed_base},
                         {"physics", c.physics},          {"parameter", c.parameter.key},
                         {"screen_value", c.screen_value}};
     if (!s.ok) e["error"] = s.error;
@@ -208,8 +286,8 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     if (name == d.mechanism) j["answer"] = e;
   }
   j["rule"] =
-      "screen every candidate at the baseline's best fit (common seeds); refit those whose linear chi2 drop exceeds "
-      "2.71; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
+      "screen every candidate at the baseline's best fit (common seeds), its score the linear chi2 drop of a step "
+      "along its effect with the base parameters free to move too; refit those whose score exceeds 2.71; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   j["baseline_parameters"] = nlohmann::json::array();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 namespace ballast::sim::stats {
 
@@ -142,6 +144,43 @@ double weighted_quantile(std::vector<std::pair<double, double>> vw, double q) {
     if (acc >= q * total) return v;
   }
   return vw.back().first;
+}
+
+double box_least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& r, const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi, Eigen::VectorXd& best_x) {
+  const Eigen::Index k = A.cols();
+  if (k > 8 || lo.size() != k || hi.size() != k || A.rows() != r.size())
+    throw std::invalid_argument("box_least_squares: expected at most 8 variables and matching sizes");
+  // Faces with every variable at a bound are points of the box: some face is always feasible.
+  double best = std::numeric_limits<double>::infinity();
+  best_x = lo;
+  long faces = 1;
+  for (Eigen::Index i = 0; i < k; ++i) faces *= 3;
+  for (long face = 0; face < faces; ++face) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(k);
+    std::vector<Eigen::Index> free;
+    long code = face;
+    for (Eigen::Index i = 0; i < k; ++i, code /= 3) {
+      if (code % 3 == 0) free.push_back(i);
+      else x[i] = code % 3 == 1 ? lo[i] : hi[i];
+    }
+    Eigen::VectorXd rest = r - A * x;
+    if (!free.empty()) {
+      Eigen::MatrixXd Af(A.rows(), static_cast<Eigen::Index>(free.size()));
+      for (size_t c = 0; c < free.size(); ++c) Af.col(static_cast<Eigen::Index>(c)) = A.col(free[c]);
+      const Eigen::VectorXd xf = Af.colPivHouseholderQr().solve(rest);
+      bool inside = xf.allFinite();
+      for (size_t c = 0; c < free.size() && inside; ++c) {
+        const Eigen::Index i = free[c];
+        inside = xf[static_cast<Eigen::Index>(c)] >= lo[i] - 1e-12 && xf[static_cast<Eigen::Index>(c)] <= hi[i] + 1e-12;
+        x[i] = xf[static_cast<Eigen::Index>(c)];
+      }
+      if (!inside) continue;
+      rest = r - A * x;
+    }
+    if (rest.squaredNorm() < best) best = rest.squaredNorm(), best_x = x;
+  }
+  return best;
 }
 
 }  // namespace ballast::sim::stats

@@ -1,6 +1,6 @@
 // The calibration's statistics against answers known exactly: stratified designs, a response surface
 // that reproduces a quadratic, a leave-one-out error that sees a missing term, correlations shrunk
-// as far as the data call for, weighted quantiles.
+// as far as the data call for, weighted quantiles, least squares in a box.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -80,4 +80,49 @@ TEST_CASE("weighted quantiles", "[sim][calibrate]") {
   CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 1}}, 0.5) == 2);
   CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 5}}, 0.5) == 4);
   CHECK(weighted_quantile({{3, 1}, {1, 1}}, 0.25) == 1);
+}
+
+TEST_CASE("box-constrained least squares finds the minimum a fine search of the box finds", "[sim][calibrate]") {
+  SplitMix rng(11);
+  auto u = [&] { return 2 * rng.uniform() - 1; };
+  for (int trial = 0; trial < 40; ++trial) {
+    const int k = 1 + trial % 3, m = 6;
+    Eigen::MatrixXd A(m, k);
+    Eigen::VectorXd r(m), lo(k), hi(k);
+    for (int i = 0; i < m; ++i) {
+      r[i] = 3 * u();
+      for (int j = 0; j < k; ++j) A(i, j) = u();
+    }
+    for (int j = 0; j < k; ++j) lo[j] = -0.5 * rng.uniform(), hi[j] = 0.5 * rng.uniform();
+    Eigen::VectorXd x;
+    const double got = box_least_squares(A, r, lo, hi, x);
+    for (int j = 0; j < k; ++j) {
+      CHECK(x[j] >= lo[j] - 1e-12);
+      CHECK(x[j] <= hi[j] + 1e-12);
+    }
+    CHECK(got == Approx((r - A * x).squaredNorm()));
+    // A grid of 41 points per axis: nothing on it may be lower, and its best is within its spacing.
+    double grid = std::numeric_limits<double>::infinity();
+    const int steps = 40;
+    const int total = k == 1 ? steps + 1 : k == 2 ? (steps + 1) * (steps + 1) : (steps + 1) * (steps + 1) * (steps + 1);
+    for (int g = 0; g < total; ++g) {
+      Eigen::VectorXd y(k);
+      int code = g;
+      for (int j = 0; j < k; ++j, code /= steps + 1) y[j] = lo[j] + (hi[j] - lo[j]) * (code % (steps + 1)) / steps;
+      grid = std::min(grid, (r - A * y).squaredNorm());
+    }
+    CHECK(got <= grid + 1e-9);
+    CHECK(got >= grid - 0.05 * (1 + grid));
+  }
+  // Unconstrained when the box is wide: the ordinary least-squares solution.
+  Eigen::MatrixXd A(3, 2);
+  A << 1, 0, 0, 1, 1, 1;
+  Eigen::VectorXd r(3), lo(2), hi(2), x;
+  r << 1, 2, 4;
+  lo << -10, -10;
+  hi << 10, 10;
+  box_least_squares(A, r, lo, hi, x);
+  const Eigen::VectorXd ols = A.colPivHouseholderQr().solve(r);
+  CHECK(x[0] == Approx(ols[0]));
+  CHECK(x[1] == Approx(ols[1]));
 }

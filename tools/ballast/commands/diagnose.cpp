@@ -44,9 +44,11 @@ void write_report(const std::string& dir, const nlohmann::json& j) {
   for (const auto& s : j["screening"])
     rows.push_back({report::html_escape(s["candidate"].get<std::string>()), report::html_escape(s.value("physics", "")),
                     report::html_escape(s.value("parameter", "")), s["ok"].get<bool>() ? num(s["chi2_drop_linear"].get<double>()) : "failed",
-                    num(s["step"].get<double>())});
-  body << "<h2>Screening at the baseline's best fit</h2>\n"
-       << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step"}, rows, 3);
+                    num(s["step"].get<double>()), s["ok"].get<bool>() ? num(s["chi2_drop_fixed_base"].get<double>()) : "-"});
+  body << "<h2>Screening at the baseline's best fit</h2>\n<p>The score is the linear drop of &chi;&sup2; a step along the "
+          "candidate's effect gives with the base parameters free to move as well (their effect measured by one step "
+          "each); the last column holds them at the baseline's values.</p>\n"
+       << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step", "with base held"}, rows, 3);
   rows.clear();
   if (j.contains("refits"))
     for (const auto& r : j["refits"]) {
@@ -120,7 +122,8 @@ int run(Args& args) {
   write_report(dir, j);
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)
-    std::printf("screen %-20s chi2 drop %s%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
+    std::printf("screen %-20s chi2 drop %s (base held: %s)%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-",
+                s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
   std::printf("verdict: %s%s; misfit chi2/dof %.3g before, %.3g after\n", d.verdict.c_str(),
               d.mechanism.empty() ? "" : (" (" + d.mechanism + ")").c_str(), d.misfit_before, d.misfit_after);
   std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s)\n", dir.c_str(), wall);

@@ -5,8 +5,9 @@
 //   locate    the baseline's misfit by phase and per feature, against the noise
 //   screen    each candidate mechanism switched on at a moderate setting at the baseline's best fit,
 //             on the campaign's packing seeds (common random numbers): the change of the features Δ
-//             and the largest drop of χ² a step along it could give (the residual projected on Δ in
-//             the noise's metric, the step kept on the side the mechanism can take)
+//             and the largest drop of χ² a step along it could give with the base parameters refitted
+//             in the linear model (their effect J measured once by one step each): what Δ adds beyond
+//             what the base parameters can do, the step kept on the side the mechanism can take
 //   refit     the candidates whose screening drop passes the threshold (at most `refits`), each
 //             calibrated with its parameter free beside the base parameters
 //   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (the 5 % point of
@@ -43,8 +44,10 @@ struct ScreenResult {
   Candidate candidate;
   bool ok = false;
   std::string error;
-  double chi2_drop = 0.0;  // the largest drop a step along Δ could give (linear)
+  double chi2_drop = 0.0;  // the largest drop a step along Δ could give, the base parameters refitted (linear)
   double step = 0.0;       // that step, in units of the screening setting's change
+  std::vector<double> base_shift;   // the base parameters' steps with it, in units of their unit interval
+  double chi2_drop_fixed_base = 0.0, step_fixed_base = 0.0;  // the same with the base parameters held
   std::vector<double> delta;  // Δ per feature
 };
 

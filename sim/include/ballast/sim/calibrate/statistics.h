@@ -64,4 +64,11 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x);
 // The value below which `q` of the weight lies (weights need not be normalised).
 double weighted_quantile(std::vector<std::pair<double, double>> value_weight, double q);
 
+// min over x in the box [lo, hi] of |r - A x|^2, and the x that gives it (A: m x k, k at most 8). A
+// convex quadratic over a box has its minimum on one face, where each variable is free or at one of
+// its bounds: every face is tried (3^k), and the lowest minimum of the free variables that lies
+// inside the box is the answer. Exact, and cheap for the few parameters of a screening.
+double box_least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& r, const Eigen::VectorXd& lo,
+                         const Eigen::VectorXd& hi, Eigen::VectorXd& best_x);
+
 }  // namespace ballast::sim::stats

@@ -19,7 +19,7 @@ for k in 1 2 3 4 5 6; do
     --force-noise-N 15 --samples 1500 --out "$out/fc_sample$k.csv" > /dev/null
 done
 sed 's/lab_10kN_sample/fc_sample/' "$root/recordings/calib.toml" > "$out/calib.toml"
-"$ballast" diagnose --config "$out/calib.toml" --out "$out/dg" --refits 1 | grep -E '^(screen|verdict)'
+"$ballast" diagnose --config "$out/calib.toml" --out "$out/dg" | grep -E '^(screen|verdict)'
 python3 - "$out/dg/diagnosis.json" <<'EOT'
 import json, sys
 j = json.load(open(sys.argv[1]))

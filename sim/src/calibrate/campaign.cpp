@@ -345,6 +345,17 @@ stats::Surrogate Campaign::fit(const Box* within) {
 
 CampaignResult Campaign::run() {
   const Box unit = Box::unit(np_);
+  // 0. The warm start's points, if any.
+  if (!p_.start_points.empty()) {
+    std::vector<std::vector<double>> units;
+    for (const auto& v : p_.start_points) {
+      if (v.size() != np_) throw InputError("calibration: a start point has " + std::to_string(v.size()) + " values, expected " + std::to_string(np_));
+      std::vector<double> u(np_);
+      for (size_t i = 0; i < np_; ++i) u[i] = std::clamp(p_.parameters[i].unit(v[i]), 0.0, 1.0);
+      units.push_back(u);
+    }
+    run_points("start", units);
+  }
   // 1. Design over the whole box.
   run_points("design", stats::maximin_lhs(static_cast<size_t>(design_n(p_)), unit, 0x5eed0001));
   stats::Surrogate s = fit(nullptr);
@@ -521,7 +532,22 @@ CampaignResult Campaign::run() {
 
 size_t campaign_runs(const CalibrationProblem& p) {
   const size_t n = p.seeds.size();
-  return static_cast<size_t>(design_n(p) + zoom_n(p) + posterior_n(p) + 2) * n + p.scatter_seeds.size();
+  return static_cast<size_t>(design_n(p) + zoom_n(p) + posterior_n(p) + 2 + static_cast<int>(p.start_points.size())) * n +
+         p.scatter_seeds.size();
+}
+
+double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features) {
+  const size_t n = noise.recording_features.size();
+  if (mean_features.size() != n || noise.noise_covariance.size() != n * n)
+    throw InputError("chi2_under: " + std::to_string(mean_features.size()) + " features against a noise of " + std::to_string(n));
+  std::vector<double> weight;
+  for (const auto& f : p.features()) {
+    const auto it = p.phase_weights.find(f.phase);
+    weight.push_back(it == p.phase_weights.end() ? 1.0 : it->second);
+  }
+  const Eigen::Map<const Eigen::MatrixXd> sigma(noise.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  const Misfit m(Eigen::Map<const Eigen::VectorXd>(noise.recording_features.data(), static_cast<Eigen::Index>(n)), sigma, weight);
+  return m.chi2(Eigen::Map<const Eigen::VectorXd>(mean_features.data(), static_cast<Eigen::Index>(n)));
 }
 
 CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runner,

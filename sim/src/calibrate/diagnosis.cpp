@@ -1,8 +1,10 @@
 #include "ballast/sim/calibrate/diagnosis.h"
 
 #include <Eigen/Dense>
+#include <boost/math/special_functions/gamma.hpp>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "ballast/sim/calibrate/statistics.h"
 #include "ballast/sim/sim_error.h"
@@ -13,17 +15,17 @@ std::vector<Candidate> hummel_candidates() {
   // Each: the mechanism's switch, its parameter's range and scale, and a moderate setting to screen.
   return {
       {"frame_compliance", "the press frame and platens deform in series with the sample (crosshead = plate + F / k)",
-       {}, {"frame_stiffness_N_m", 2e6, 2e9, true}, 2e7},
+       {}, {"frame_stiffness_N_m", 2e6, 2e9, true}, 2e7, 2e9, ""},
       {"wall_friction", "rock-steel friction of the tube and plate distinct from rock-rock friction",
-       {}, {"rock_steel_friction_deg", 2.0, 45.0, false}, 10.0},
+       {}, {"rock_steel_friction_deg", 2.0, 45.0, false}, 10.0, 0.0, "rock_friction_deg"},
       {"weibull_strength", "rock strengths scattered by a Weibull law around f0 / r_eq",
-       {{"crush_criterion", "weibull"}}, {"weibull_m", 1.5, 30.0, true}, 3.0},
+       {{"crush_criterion", "weibull"}}, {"weibull_m", 1.5, 30.0, true}, 3.0, 30.0, ""},
       {"size_effect", "strength scales as f0 / r_eq^alpha (the seed's law is alpha = 1)",
-       {{"crush_criterion", "size-effect"}}, {"size_effect_alpha", 0.0, 2.5, false}, 1.6},
+       {{"crush_criterion", "size-effect"}}, {"size_effect_alpha", 0.0, 2.5, false}, 1.6, 1.0, ""},
       {"contact_plasticity", "elasto-plastic normal contacts: unloading stiffer than loading, plastic overlap kept",
-       {{"normal_law", "elastoplastic"}}, {"unloading_stiffness_ratio", 1.0, 20.0, true}, 4.0},
+       {{"normal_law", "elastoplastic"}}, {"unloading_stiffness_ratio", 1.0, 20.0, true}, 4.0, 1.0, ""},
       {"rolling_resistance", "a rolling torque capped at mu_r r F_n at every contact",
-       {{"rolling_law", "elastic-plastic"}}, {"rolling_friction", 0.005, 0.5, true}, 0.1},
+       {{"rolling_law", "elastic-plastic"}}, {"rolling_friction", 0.005, 0.5, true}, 0.1, 0.005, ""},
   };
 }
 
@@ -213,19 +215,51 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     say("screening " + candidates[i].name);
     const CalibrationProblem p = with_candidate(base, candidates[i]);
     d.screening.push_back(screen(base, d.baseline, candidates[i], nu, runners("screen_" + candidates[i].name, p)));
-    if (d.screening.back().ok && d.screening.back().chi2_drop > s.screen_threshold) order.push_back(i);
+  }
+  // Refitted: the candidates whose score passes the threshold; and when the baseline misses (in total or
+  // in a phase), the best-scoring ones with any positive score too, since the linear score understates
+  // a mechanism whose effect the base parameters absorbed by moving far (the refit, with real runs,
+  // decides).
+  const bool baseline_misses = base_p < 0.05 || any_phase_significant(d.located);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const ScreenResult& sr = d.screening[i];
+    if (sr.ok && (sr.chi2_drop > s.screen_threshold || (baseline_misses && sr.chi2_drop > s.screen_floor))) order.push_back(i);
   }
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d.screening[a].chi2_drop > d.screening[b].chi2_drop; });
   if (order.size() > static_cast<size_t>(s.refits)) order.resize(static_cast<size_t>(s.refits));
 
-  const double chi_base = chi2_of(d.baseline);
+  const PointRecord& bbest = d.baseline.points[d.baseline.best_point];
+  const double chi_base = bbest.ok ? chi2_under(base, d.baseline, bbest.mean_features) : chi2_of(d.baseline);
   double best_drop = 0.0;
   const CampaignResult* best = nullptr;
   for (size_t i : order) {
-    say("refit with " + candidates[i].name);
-    const CalibrationProblem p = with_candidate(base, candidates[i]);
-    d.refits.emplace_back(candidates[i], run_campaign(p, runners("refit_" + candidates[i].name, p)));
-    const double drop = chi_base - chi2_of(d.refits.back().second);
+    const Candidate& c = candidates[i];
+    say("refit with " + c.name);
+    CalibrationProblem p = with_candidate(base, c);
+    // The warm start: the baseline's best fit with the mechanism off.
+    std::vector<double> start = bbest.values;
+    double null_value = c.null_value;
+    if (!c.null_same_as.empty()) {
+      const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
+      if (it != base.parameters.end()) null_value = bbest.values[static_cast<size_t>(it - base.parameters.begin())];
+      else if (c.null_same_as == "rock_friction_deg") null_value = base.settings.rock.friction_deg;
+      else throw InputError("candidate " + c.name + ": its null follows " + c.null_same_as + ", which is not a known setting");
+    }
+    start.push_back(std::clamp(null_value, c.parameter.min, c.parameter.max));
+    p.start_points = {start};
+    d.refits.emplace_back(c, run_campaign(p, runners("refit_" + c.name, p)));
+    const CampaignResult& r = d.refits.back().second;
+    Diagnosis::RefitScore score;
+    score.chi2 = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < r.points.size(); ++k) {
+      const PointRecord& pt = r.points[k];
+      if (!pt.ok || (k != r.best_point && pt.stage != "start")) continue;
+      const double chi = chi2_under(base, d.baseline, pt.mean_features);
+      if (chi < score.chi2) score.chi2 = chi, score.from = k == r.best_point ? "best" : "start";
+    }
+    score.drop = chi_base - score.chi2;
+    d.refit_scores.push_back(score);
+    const double drop = score.drop;
     if (drop > s.significance_drop && drop > best_drop) {
       best_drop = drop;
       d.mechanism = candidates[i].name;
@@ -234,8 +268,13 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   if (const auto* answer = refit_of(d, d.mechanism)) best = &answer->second;
   if (best) {
     d.verdict = "mechanism";
-    d.misfit_after = chi2_per_dof_of(*best);
-    const double p_after = best->misfit["total"]["p_value"].get<double>();
+    // After: the answer's χ² under the baseline's noise, on the baseline's dof less its one parameter.
+    double chi_after = 0.0;
+    for (size_t j = 0; j < d.refits.size(); ++j)
+      if (d.refits[j].first.name == d.mechanism) chi_after = d.refit_scores[j].chi2;
+    const double dof_after = d.baseline.misfit["total"]["dof"].get<double>() - 1.0;
+    d.misfit_after = chi_after / std::max(1.0, dof_after);
+    const double p_after = dof_after > 0 ? boost::math::gamma_q(0.5 * dof_after, 0.5 * chi_after) : 0.0;
     if (p_after < 0.05) d.notes.push_back(d.mechanism + " explains part of the misfit; a significant misfit remains (p = " + std::to_string(p_after) + ")");
   } else if (base_p >= 0.05 && !any_phase_significant(d.located)) {
     d.verdict = "none";
@@ -277,17 +316,22 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     if (!s.ok) e["error"] = s.error;
     j["screening"].push_back(e);
   }
-  for (const auto& [c, r] : d.refits) {
+  for (size_t k = 0; k < d.refits.size(); ++k) {
+    const auto& [c, r] = d.refits[k];
     const std::string& name = c.name;
     nlohmann::json e = {{"candidate", name}, {"misfit", r.misfit}};
     for (const auto& p : r.parameters) e["parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}, {"determined", p.determined}});
-    e["chi2_drop"] = d.baseline.misfit["total"]["chi2"].get<double>() - r.misfit["total"]["chi2"].get<double>();
+    e["chi2_drop"] = d.refit_scores[k].drop;
+    e["chi2_under_baseline_noise"] = d.refit_scores[k].chi2;
+    e["chi2_from"] = d.refit_scores[k].from;
+    e["null_value"] = c.null_same_as.empty() ? nlohmann::json(c.null_value) : nlohmann::json(c.null_same_as);
     j["refits"].push_back(e);
     if (name == d.mechanism) j["answer"] = e;
   }
   j["rule"] =
       "screen every candidate at the baseline's best fit (common seeds), its score the linear chi2 drop of a step "
-      "along its effect with the base parameters free to move too; refit those whose score exceeds 2.71; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
+      "along its effect with the base parameters free to move too; refit those whose score exceeds 2.71 (or 0.5 when "
+      "the baseline misses significantly), at most --refits, best first; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   j["baseline_parameters"] = nlohmann::json::array();

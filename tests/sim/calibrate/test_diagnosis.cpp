@@ -62,8 +62,8 @@ CalibrationProblem problem(const std::map<std::string, double>& truth, std::uint
 }
 
 std::vector<Candidate> candidates() {
-  return {{"press", "a press in series", {}, {"m", 0.0, 2.0, false}, 1.0},
-          {"decoy", "an effect of its own", {}, {"q", 0.0, 2.0, false}, 1.0}};
+  return {{"press", "a press in series", {}, {"m", 0.0, 2.0, false}, 1.0, 0.0, ""},
+          {"decoy", "an effect of its own", {}, {"q", 0.0, 2.0, false}, 1.0, 0.0, ""}};
 }
 
 // Every stage's runner: the problem's free parameters by name, the stand-in's features.

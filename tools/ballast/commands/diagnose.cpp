@@ -1,6 +1,7 @@
 // `ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR]`: locate where the
 // calibrated model misses the recordings, screen the catalogue of left-out mechanisms, refit the
 // promising ones and name the answer (sim/include/ballast/sim/calibrate/diagnosis.h; docs/diagnose.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -71,6 +72,7 @@ int run(Args& args) {
   const auto from = args.value("from");
   const long threads_opt = args.integer("threads", 0);
   const long refits = args.integer("refits", 2);
+  const auto only = args.value("candidates");
   args.finish();
   if (!config) throw CliError("--config calib.toml is required (docs/calibrate.md)");
   if (!out) throw CliError("--out DIR is required");
@@ -79,6 +81,20 @@ int run(Args& args) {
   io::check_output_dir(*out);
   if (from && !fs::is_regular_file(*from + "/journal.jsonl"))
     throw CliError("--from " + *from + ": no journal.jsonl there (expected the --out folder of a calibrate run)");
+  std::vector<sim::Candidate> candidates = sim::hummel_candidates();
+  if (only) {
+    std::vector<sim::Candidate> chosen;
+    std::string names;
+    for (const auto& c : candidates) names += (names.empty() ? "" : ", ") + c.name;
+    std::stringstream list(*only);
+    for (std::string name; std::getline(list, name, ',');) {
+      const auto it = std::find_if(candidates.begin(), candidates.end(), [&](const sim::Candidate& c) { return c.name == name; });
+      if (it == candidates.end()) throw CliError("--candidates: unknown candidate '" + name + "', expected a comma-separated list of " + names);
+      if (std::none_of(chosen.begin(), chosen.end(), [&](const sim::Candidate& c) { return c.name == name; })) chosen.push_back(*it);
+    }
+    if (chosen.empty()) throw CliError("--candidates: expected at least one of " + names);
+    candidates = chosen;
+  }
   const sim::CalibrationProblem base = sim::read_calibration(*config, args.positionals());
   const std::string dir = *out;
   fs::create_directories(dir + "/baseline");
@@ -105,7 +121,7 @@ int run(Args& args) {
   sim::DiagnosisSettings ds;
   ds.refits = static_cast<int>(refits);
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Diagnosis d = sim::diagnose(base, sim::hummel_candidates(), ds, factory, [&](const std::string& m) {
+  const sim::Diagnosis d = sim::diagnose(base, candidates, ds, factory, [&](const std::string& m) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("diagnose: %s (%.0f s)\n", m.c_str(), s);
     std::fflush(stdout);
@@ -134,14 +150,16 @@ int run(Args& args) {
 
 const Command kDiagnose{
     "diagnose", "locate where the calibrated model misses, name the left-out mechanism, refit and show the fit improve",
-    "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N] [--threads N]\n"
+    "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N]\n"
+    "                        [--candidates NAME,...] [--threads N]\n"
     "\n"
     "Calibrates the base model (or replays the runs of --from, a calibrate --out folder), splits its misfit\n"
     "by phase and feature against the noise, screens each candidate mechanism (frame compliance, wall\n"
     "friction, Weibull strength scatter, a strength size effect, contact plasticity, rolling resistance)\n"
     "at the baseline's best fit on the same packs, refits the --refits most promising (2) with their\n"
     "parameter free, and gives the verdict: the mechanism with its interval, 'none' (the base model fits)\n"
-    "or 'unexplained' (a significant misfit that no candidate removes). docs/diagnose.md.\n"
+    "or 'unexplained' (a significant misfit that no candidate removes). --candidates screens only those named.\n"
+    "docs/diagnose.md.\n"
     "Writes DIR/diagnosis.json, DIR/report.html, DIR/baseline/ and DIR/refit_<candidate>/ (calibrate's files);\n"
     "each stage's runs are journalled in its folder, so a rerun into DIR continues where it stopped.\n",
     run,

@@ -80,4 +80,9 @@ CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runne
 // The number of runs the campaign will ask for (for progress lines and budgets).
 size_t campaign_runs(const CalibrationProblem& p);
 
+// χ² of seed-mean features against the recordings of `p` with the noise Σ of `noise` (another
+// campaign's: a diagnosis compares its refits with the baseline under the baseline's noise, so that
+// the difference is a likelihood ratio, not a change of Σ), weighted by p's phase weights.
+double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features);
+
 }  // namespace ballast::sim

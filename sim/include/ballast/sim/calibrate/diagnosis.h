@@ -8,9 +8,12 @@
 //             and the largest drop of χ² a step along it could give with the base parameters refitted
 //             in the linear model (their effect J measured once by one step each): what Δ adds beyond
 //             what the base parameters can do, the step kept on the side the mechanism can take
-//   refit     the candidates whose screening drop passes the threshold (at most `refits`), each
-//             calibrated with its parameter free beside the base parameters
-//   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (the 5 % point of
+//   refit     the candidates whose screening drop passes the threshold, or, when the baseline misses
+//             significantly, passes a low floor (at most `refits`, best first), each calibrated with
+//             its parameter free beside the base parameters
+//   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (both under the
+//             baseline's noise; the refit starts at the baseline's best with the mechanism off, so a
+//             nested refit is never worse than the baseline) (the 5 % point of
 //             the 50:50 mixture of χ²₀ and χ²₁: the null puts the extra parameter on its bound,
 //             mechanism off) is the answer, the largest drop first; none, and the baseline fits
 //             (total p ≥ 0.05 and no phase below 0.05 / phases): "none"; none, and it does not:
@@ -31,6 +34,10 @@ struct Candidate {
   std::map<std::string, std::string> choices;  // mechanism choices it needs: {"normal_law", "elastoplastic"}
   FreeParameter parameter;                    // its parameter, free in the refit
   double screen_value = 0.0;                  // the moderate setting the screening runs
+  // The setting at which the mechanism is off (the base model), where the refit starts: null_value,
+  // or the base parameter null_same_as at its best fit (rock-steel friction equal to rock-rock).
+  double null_value = 0.0;
+  std::string null_same_as;
 };
 
 // The catalogue for the Hummel test: frame compliance, wall friction, Weibull strength scatter, a
@@ -53,7 +60,8 @@ struct ScreenResult {
 
 struct DiagnosisSettings {
   int refits = 2;                     // candidates refitted at most
-  double screen_threshold = 2.71;     // a candidate is refitted when its screening drop exceeds this
+  double screen_threshold = 2.71;     // a candidate is refitted when its screening drop exceeds this,
+  double screen_floor = 0.5;          // or this when the baseline misses significantly (best first)
   double significance_drop = 2.71;    // the refit's χ² drop that names a mechanism
 };
 
@@ -61,6 +69,14 @@ struct Diagnosis {
   CampaignResult baseline;
   std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
   std::vector<std::pair<Candidate, CampaignResult>> refits;  // refitted candidates
+  // Per refit: its χ² under the baseline's noise at the better of its best fit and its start (the
+  // baseline's best with the mechanism off; both real runs on the same packs), which that was, and
+  // the drop from the baseline's χ² (same noise: a likelihood ratio).
+  struct RefitScore {
+    double chi2 = 0.0, drop = 0.0;
+    std::string from;  // "best" or "start"
+  };
+  std::vector<RefitScore> refit_scores;
   std::string verdict;       // "mechanism", "none" or "unexplained"
   std::string mechanism;     // the named candidate (verdict "mechanism")
   nlohmann::json located;    // phases and features whose misfit is significant at the baseline

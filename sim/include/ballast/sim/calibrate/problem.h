@@ -49,6 +49,9 @@ struct CalibrationProblem {
   int design_points = 0;                // stage 1 (Latin hypercube over the whole box); 0: 4p + 4
   int zoom_points = 0;                  // stage 2 (Latin hypercube over the posterior's box); 0: 3p + 3
   int posterior_points = 0;             // stage 3 (drawn from the posterior); 0: 2p + 2
+  // Points run first, before the design, in the parameters' own units: a warm start (a diagnosis's
+  // refit starts at the baseline's best fit with the mechanism off). They enter the response surface.
+  std::vector<std::vector<double>> start_points;
   int threads = 0;                      // local worker threads (0: the machine's cores)
   std::vector<FreeParameter> parameters;
   FeatureSpec spec;

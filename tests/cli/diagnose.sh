@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# End-to-end, the small version of docs/diagnose.md's proof: `ballast diagnose` on the small device
+# (60 mm sample, 60 rocks, 10 kN) with four recordings made by the full simulator on other packing
+# seeds (201-204) with sensor noise, once with a press frame in series concealed (3e6 N/m, 3.3 mm at
+# 10 kN, which the base stiffness partly absorbs) and once without (the negative control):
+#   - concealed: the verdict names frame_compliance, its 95 % interval holds 3e6 and the misfit falls;
+#   - control: no mechanism is named;
+#   - both write diagnosis.json and report.html, every screened candidate with its score;
+#   - an unknown --candidates name is one line and exit 2.
+set -euo pipefail
+ballast=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$src/tests/cli/lib/expect_bad.sh"
+
+make_case() {  # NAME EXTRA_TRUTH_LINE
+  mkdir -p "$tmp/$1"
+  { cat "$src/recordings/truth.toml"; echo "$2"; } > "$tmp/$1/truth.toml"
+  for k in 1 2 3 4; do
+    "$ballast" make-recording --config "$tmp/$1/truth.toml" --count 60 --peak-force 10kN --seed $((200 + k)) \
+      --noise-seed $k --force-noise-N 15 --samples 1500 --out "$tmp/$1/rec$k.csv" > "$tmp/$1/make.log" ||
+      fail "make-recording $1: $(cat "$tmp/$1/make.log")"
+  done
+  # recordings/calib.toml's calibration on these four recordings, packs shared by both cases.
+  awk -v dir="$tmp/$1" '/^\[\[recording\]\]/ {exit} {print}' "$src/recordings/calib.toml" > "$tmp/$1/calib.toml"
+  sed -i "s|^\[calibration\]|[calibration]\npack_cache = \"$tmp/packs\"|" "$tmp/$1/calib.toml"
+  for k in 1 2 3 4; do printf '[[recording]]\nfile = "rec%d.csv"\npeak_force_N = 10000\n\n' $k >> "$tmp/$1/calib.toml"; done
+  sed -n '/^\[\[parameter\]\]/,$p' "$src/recordings/calib.toml" >> "$tmp/$1/calib.toml"
+}
+json() { python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+make_case frame "frame_stiffness_N_m = 3e6"
+make_case control ""
+
+for c in frame control; do
+  "$ballast" diagnose --config "$tmp/$c/calib.toml" --out "$tmp/$c/dg" --candidates frame_compliance,contact_plasticity \
+    --refits 1 > "$tmp/$c/dg.log" 2>&1 || fail "diagnose $c: $(tail -n 3 "$tmp/$c/dg.log")"
+  for f in diagnosis.json report.html baseline/calibration.json; do [ -s "$tmp/$c/dg/$f" ] || fail "$c: missing $f"; done
+  [ "$(json "$tmp/$c/dg/diagnosis.json" 'len(j["screening"])')" = 2 ] || fail "$c: expected two screened candidates"
+  grep -q "^verdict: " "$tmp/$c/dg.log" || fail "$c: no verdict line"
+done
+
+j=$tmp/frame/dg/diagnosis.json
+[ "$(json "$j" 'j["verdict"]')" = mechanism ] || fail "concealed frame: verdict $(json "$j" 'j["verdict"]'), expected mechanism"
+[ "$(json "$j" 'j["mechanism"]')" = frame_compliance ] || fail "concealed frame: named $(json "$j" 'j["mechanism"]')"
+json "$j" '[p for p in j["answer"]["parameters"] if p["key"]=="frame_stiffness_N_m"][0]' > "$tmp/frame/k.txt"
+python3 - "$j" <<'EOT' || fail "concealed frame: $(cat "$tmp/frame/k.txt")"
+import json, sys
+j = json.load(open(sys.argv[1]))
+k = [p for p in j["answer"]["parameters"] if p["key"] == "frame_stiffness_N_m"][0]
+assert k["lo95"] <= 3e6 <= k["hi95"], k
+assert j["misfit_after"] < j["misfit_before"], (j["misfit_before"], j["misfit_after"])
+assert j["answer"]["chi2_drop"] > 2.71, j["answer"]["chi2_drop"]
+EOT
+
+j=$tmp/control/dg/diagnosis.json
+[ "$(json "$j" 'j["verdict"]')" != mechanism ] || fail "control: a mechanism was named: $(json "$j" 'j["mechanism"]')"
+
+expect_bad "unknown candidate 'bogus'" diagnose --config "$tmp/frame/calib.toml" --out "$tmp/bad" --candidates bogus
+[ ! -e "$tmp/bad" ] || fail "a refused diagnose left $tmp/bad"
+echo "cli.diagnose: OK (frame: $(grep '^verdict' "$tmp/frame/dg.log"); control: $(grep '^verdict' "$tmp/control/dg.log"))"

@@ -24,7 +24,7 @@ make_case() {  # NAME EXTRA_TRUTH_LINE
       fail "make-recording $1: $(cat "$tmp/$1/make.log")"
   done
   # recordings/calib.toml's calibration on these four recordings, packs shared by both cases.
-  awk -v dir="$tmp/$1" '/^\[\[recording\]\]/ {exit} {print}' "$src/recordings/calib.toml" > "$tmp/$1/calib.toml"
+  awk '/^\[\[recording\]\]/ {exit} {print}' "$src/recordings/calib.toml" > "$tmp/$1/calib.toml"
   sed -i "s|^\[calibration\]|[calibration]\npack_cache = \"$tmp/packs\"|" "$tmp/$1/calib.toml"
   for k in 1 2 3 4; do printf '[[recording]]\nfile = "rec%d.csv"\npeak_force_N = 10000\n\n' $k >> "$tmp/$1/calib.toml"; done
   sed -n '/^\[\[parameter\]\]/,$p' "$src/recordings/calib.toml" >> "$tmp/$1/calib.toml"
@@ -45,8 +45,7 @@ done
 j=$tmp/frame/dg/diagnosis.json
 [ "$(json "$j" 'j["verdict"]')" = mechanism ] || fail "concealed frame: verdict $(json "$j" 'j["verdict"]'), expected mechanism"
 [ "$(json "$j" 'j["mechanism"]')" = frame_compliance ] || fail "concealed frame: named $(json "$j" 'j["mechanism"]')"
-json "$j" '[p for p in j["answer"]["parameters"] if p["key"]=="frame_stiffness_N_m"][0]' > "$tmp/frame/k.txt"
-python3 - "$j" <<'EOT' || fail "concealed frame: $(cat "$tmp/frame/k.txt")"
+python3 - "$j" <<'EOT' || fail "concealed frame: the answer's figures are off (above)"
 import json, sys
 j = json.load(open(sys.argv[1]))
 k = [p for p in j["answer"]["parameters"] if p["key"] == "frame_stiffness_N_m"][0]

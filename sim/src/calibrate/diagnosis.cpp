@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "ballast/sim/calibrate/statistics.h"
+#include "ballast/sim/scenarios/hummel.h"
 #include "ballast/sim/sim_error.h"
 
 namespace ballast::sim {
@@ -81,6 +83,13 @@ struct Nuisance {
   Eigen::VectorXd lo, hi;       // the box of the parameters' steps, in unit-interval units
   bool ok = true;
   std::string error;
+  // What every candidate's screening shares, computed once: the noise's Cholesky factor L (Σ = L Lᵀ),
+  // the whitened residual L⁻¹r at the baseline's best fit and Jacobian L⁻¹J, and min over b of
+  // |L⁻¹(r - J b)|² within the box.
+  Eigen::MatrixXd L, white_jacobian;
+  Eigen::VectorXd white_residual;
+  double chi2_base_refitted = 0.0;
+  Eigen::MatrixXd whiten(const Eigen::MatrixXd& m) const { return L.triangularView<Eigen::Lower>().solve(m); }
 };
 
 Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, const TaskRunner& runner) {
@@ -118,6 +127,14 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
         nu.jacobian(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) +=
             (x.features[f] - bp.mean_features[f]) / (double(seeds) * steps[j]);
     }
+  Eigen::VectorXd r(static_cast<Eigen::Index>(n));
+  for (size_t f = 0; f < n; ++f) r[static_cast<Eigen::Index>(f)] = b.recording_features[f] - bp.mean_features[f];
+  const Eigen::Map<const Eigen::MatrixXd> sigma(b.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  nu.L = Eigen::LLT<Eigen::MatrixXd>(sigma).matrixL();
+  nu.white_residual = nu.whiten(r);
+  nu.white_jacobian = nu.whiten(nu.jacobian);
+  Eigen::VectorXd shift;
+  nu.chi2_base_refitted = stats::box_least_squares(nu.white_jacobian, nu.white_residual, nu.lo, nu.hi, shift);
   return nu;
 }
 
@@ -140,7 +157,7 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   std::vector<EvaluationResult> res;
   runner(tasks, res, [](size_t) {});
   const size_t n = b.recording_features.size();
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n)), r(n);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
   for (const auto& x : res) {
     if (!x.ok) {
       s.error = x.error;
@@ -148,12 +165,9 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
     }
     for (size_t f = 0; f < n; ++f) d[f] += x.features[f] / double(res.size());
   }
-  for (size_t f = 0; f < n; ++f) d[f] -= bp.mean_features[f], r[f] = b.recording_features[f] - bp.mean_features[f];
-  const Eigen::Map<const Eigen::MatrixXd> sigma(b.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
-  const Eigen::MatrixXd L = llt.matrixL();
-  auto whiten = [&](const Eigen::MatrixXd& m) -> Eigen::MatrixXd { return L.triangularView<Eigen::Lower>().solve(m); };
-  const Eigen::VectorXd wr = whiten(r), wd = whiten(d);
+  for (size_t f = 0; f < n; ++f) d[f] -= bp.mean_features[f];
+  const Eigen::VectorXd& wr = nu.white_residual;
+  const Eigen::VectorXd wd = nu.whiten(d);
   // Fixed base: the best a alone.
   {
     const double dd = wd.squaredNorm(), dr = wd.dot(wr);
@@ -162,16 +176,14 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
     s.step_fixed_base = a;
   }
   const Eigen::Index np = nu.jacobian.cols();
-  const Eigen::MatrixXd wj = whiten(nu.jacobian);
-  Eigen::VectorXd x0, x1;
-  const double without = stats::box_least_squares(wj, wr, nu.lo, nu.hi, x0);
+  Eigen::VectorXd x1;
   Eigen::MatrixXd A(static_cast<Eigen::Index>(n), np + 1);
-  A << wj, wd;
+  A << nu.white_jacobian, wd;
   Eigen::VectorXd lo(np + 1), hi(np + 1);
   lo << nu.lo, 0.0;
   hi << nu.hi, 3.0;
   const double with = stats::box_least_squares(A, wr, lo, hi, x1);
-  s.chi2_drop = std::max(0.0, without - with);
+  s.chi2_drop = std::max(0.0, nu.chi2_base_refitted - with);
   s.step = x1[np];
   s.base_shift.assign(x1.data(), x1.data() + np);
   s.delta.assign(d.data(), d.data() + n);
@@ -217,7 +229,7 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     d.screening.push_back(screen(base, d.baseline, candidates[i], nu, runners("screen_" + candidates[i].name, p)));
   }
   // Refitted: the candidates whose score passes the threshold; and when the baseline misses (in total or
-  // in a phase), the best-scoring ones with any positive score too, since the linear score understates
+  // in a phase), those above a low floor too (best first), since the linear score understates
   // a mechanism whose effect the base parameters absorbed by moving far (the refit, with real runs,
   // decides).
   const bool baseline_misses = base_p < 0.05 || any_phase_significant(d.located);
@@ -231,7 +243,7 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   const PointRecord& bbest = d.baseline.points[d.baseline.best_point];
   const double chi_base = bbest.ok ? chi2_under(base, d.baseline, bbest.mean_features) : chi2_of(d.baseline);
   double best_drop = 0.0;
-  const CampaignResult* best = nullptr;
+  std::optional<size_t> answer;  // its index in d.refits
   for (size_t i : order) {
     const Candidate& c = candidates[i];
     say("refit with " + c.name);
@@ -240,10 +252,11 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     std::vector<double> start = bbest.values;
     double null_value = c.null_value;
     if (!c.null_same_as.empty()) {
+      // The base parameter's best fit if it is free, else its fixed setting (InputError for an unknown key).
       const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
-      if (it != base.parameters.end()) null_value = bbest.values[static_cast<size_t>(it - base.parameters.begin())];
-      else if (c.null_same_as == "rock_friction_deg") null_value = base.settings.rock.friction_deg;
-      else throw InputError("candidate " + c.name + ": its null follows " + c.null_same_as + ", which is not a known setting");
+      HummelSettings fixed = base.settings;
+      null_value = it != base.parameters.end() ? bbest.values[static_cast<size_t>(it - base.parameters.begin())]
+                                               : hummel_schema(fixed).get(c.null_same_as);
     }
     start.push_back(std::clamp(null_value, c.parameter.min, c.parameter.max));
     p.start_points = {start};
@@ -262,16 +275,14 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     const double drop = score.drop;
     if (drop > s.significance_drop && drop > best_drop) {
       best_drop = drop;
-      d.mechanism = candidates[i].name;
+      d.mechanism = c.name;
+      answer = d.refits.size() - 1;
     }
   }
-  if (const auto* answer = refit_of(d, d.mechanism)) best = &answer->second;
-  if (best) {
+  if (answer) {
     d.verdict = "mechanism";
     // After: the answer's χ² under the baseline's noise, on the baseline's dof less its one parameter.
-    double chi_after = 0.0;
-    for (size_t j = 0; j < d.refits.size(); ++j)
-      if (d.refits[j].first.name == d.mechanism) chi_after = d.refit_scores[j].chi2;
+    const double chi_after = d.refit_scores[*answer].chi2;
     const double dof_after = d.baseline.misfit["total"]["dof"].get<double>() - 1.0;
     d.misfit_after = chi_after / std::max(1.0, dof_after);
     const double p_after = dof_after > 0 ? boost::math::gamma_q(0.5 * dof_after, 0.5 * chi_after) : 0.0;
@@ -289,12 +300,6 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     d.notes.push_back("a significant misfit no candidate removes" + (where.empty() ? std::string(" (in total)") : " in: " + where));
   }
   return d;
-}
-
-const std::pair<Candidate, CampaignResult>* refit_of(const Diagnosis& d, const std::string& name) {
-  for (const auto& r : d.refits)
-    if (r.first.name == name) return &r;
-  return nullptr;
 }
 
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
@@ -331,7 +336,9 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
   j["rule"] =
       "screen every candidate at the baseline's best fit (common seeds), its score the linear chi2 drop of a step "
       "along its effect with the base parameters free to move too; refit those whose score exceeds 2.71 (or 0.5 when "
-      "the baseline misses significantly), at most --refits, best first; a refit whose chi2 at its best fit is lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
+      "the baseline misses significantly), at most --refits, best first, each starting at the baseline's best fit with the "
+      "mechanism off; a refit whose chi2 (under the baseline's noise, at the better of its best fit and its start) is "
+      "lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   j["baseline_parameters"] = nlohmann::json::array();

@@ -96,7 +96,5 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log = {});
 
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base);
-// The refit of the named candidate (null when it was not refitted).
-const std::pair<Candidate, CampaignResult>* refit_of(const Diagnosis& d, const std::string& name);
 
 }  // namespace ballast::sim

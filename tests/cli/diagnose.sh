@@ -52,6 +52,12 @@ k = [p for p in j["answer"]["parameters"] if p["key"] == "frame_stiffness_N_m"][
 assert k["lo95"] <= 3e6 <= k["hi95"], k
 assert j["misfit_after"] < j["misfit_before"], (j["misfit_before"], j["misfit_after"])
 assert j["answer"]["chi2_drop"] > 2.71, j["answer"]["chi2_drop"]
+# One peak load: the held-out checks are the two branches, for the baseline and the answer, each a
+# real fit with the answer's three parameters.
+for model, n in (("baseline", 2), ("answer", 3)):
+    parts = j["held_out"][model]["parts"]
+    assert [p["part"] for p in parts] == ["loading", "unloading"], parts
+    assert all(p["ok"] and len(p["parameters"]) == n and p["features_held_out"] > 0 for p in parts), parts
 EOT
 
 j=$tmp/control/dg/diagnosis.json

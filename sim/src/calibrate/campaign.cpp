@@ -536,18 +536,98 @@ size_t campaign_runs(const CalibrationProblem& p) {
          p.scatter_seeds.size();
 }
 
-double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features) {
-  const size_t n = noise.recording_features.size();
-  if (mean_features.size() != n || noise.noise_covariance.size() != n * n)
-    throw InputError("chi2_under: " + std::to_string(mean_features.size()) + " features against a noise of " + std::to_string(n));
+namespace {
+// The phase weights of p's features, 0 where `keep` (when given) drops one.
+std::vector<double> feature_weights(const CalibrationProblem& p, const std::vector<bool>& keep) {
   std::vector<double> weight;
   for (const auto& f : p.features()) {
     const auto it = p.phase_weights.find(f.phase);
     weight.push_back(it == p.phase_weights.end() ? 1.0 : it->second);
   }
+  if (!keep.empty()) {
+    if (keep.size() != weight.size())
+      throw InputError("calibration: " + std::to_string(keep.size()) + " feature flags for " + std::to_string(weight.size()) + " features");
+    for (size_t f = 0; f < weight.size(); ++f)
+      if (!keep[f]) weight[f] = 0.0;
+  }
+  return weight;
+}
+}  // namespace
+
+double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features,
+                  const std::vector<bool>& keep) {
+  const size_t n = noise.recording_features.size();
+  if (mean_features.size() != n || noise.noise_covariance.size() != n * n)
+    throw InputError("chi2_under: " + std::to_string(mean_features.size()) + " features against a noise of " + std::to_string(n));
+  const std::vector<double> weight = feature_weights(p, keep);
   const Eigen::Map<const Eigen::MatrixXd> sigma(noise.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
   const Misfit m(Eigen::Map<const Eigen::VectorXd>(noise.recording_features.data(), static_cast<Eigen::Index>(n)), sigma, weight);
   return m.chi2(Eigen::Map<const Eigen::VectorXd>(mean_features.data(), static_cast<Eigen::Index>(n)));
+}
+
+PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const std::vector<bool>& keep) {
+  const size_t np = p.parameters.size(), nf = r.recording_features.size();
+  if (nf != p.feature_count() || r.noise_covariance.size() != nf * nf)
+    throw InputError("fit_part: the campaign's results do not belong to this problem");
+  const std::vector<double> weight = feature_weights(p, keep);
+  PartialFit out;
+  out.features = static_cast<size_t>(std::count_if(weight.begin(), weight.end(), [](double w) { return w > 0; }));
+  if (out.features == 0) throw InputError("fit_part: no feature kept");
+  // The box the campaign trusted its response surface in (its zoom, widened), in the unit cube.
+  Box trusted = Box::unit(np);
+  if (r.posterior.contains("trusted_box"))
+    for (size_t d = 0; d < np; ++d) {
+      const auto& b = r.posterior["trusted_box"].at(p.parameters[d].key);
+      trusted.lo[d] = std::clamp(p.parameters[d].unit(b[0].get<double>()), 0.0, 1.0);
+      trusted.hi[d] = std::clamp(p.parameters[d].unit(b[1].get<double>()), 0.0, 1.0);
+    }
+  auto units_of = [&](const std::vector<double>& v) {
+    std::vector<double> u(np);
+    for (size_t d = 0; d < np; ++d) u[d] = std::clamp(p.parameters[d].unit(v[d]), 0.0, 1.0);
+    return u;
+  };
+  std::vector<size_t> use;
+  for (size_t i = 0; i < r.points.size(); ++i)
+    if (r.points[i].ok && inside(units_of(r.points[i].values), trusted, 0.1)) use.push_back(i);
+  if (use.size() < stats::Surrogate::quadratic_terms(np) + 3) {  // too few inside: all points, the whole box
+    use.clear();
+    for (size_t i = 0; i < r.points.size(); ++i)
+      if (r.points[i].ok) use.push_back(i);
+    trusted = Box::unit(np);
+  }
+  if (use.size() < np + 2) throw InputError("fit_part: too few points ran on every seed for a response surface");
+  std::vector<std::vector<double>> x;
+  Eigen::MatrixXd y(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(nf));
+  for (size_t k = 0; k < use.size(); ++k) {
+    x.push_back(units_of(r.points[use[k]].values));
+    for (size_t f = 0; f < nf; ++f) y(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(f)) = r.points[use[k]].mean_features[f];
+  }
+  stats::Surrogate s;
+  s.fit(x, y);
+  Eigen::MatrixXd sigma = Eigen::Map<const Eigen::MatrixXd>(r.noise_covariance.data(), static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nf));
+  sigma.diagonal() += s.loo_rms().cwiseProduct(s.loo_rms());
+  const Misfit m(Eigen::Map<const Eigen::VectorXd>(r.recording_features.data(), static_cast<Eigen::Index>(nf)), sigma, weight);
+  const double nu = std::max(1.0, double(r.scatter_packs - 1));
+  const Posterior post = integrate(s, m, trusted, 505, nu);
+  for (size_t d = 0; d < np; ++d) {
+    std::vector<std::pair<double, double>> vw;
+    for (size_t i = 0; i < post.u.size(); ++i) vw.emplace_back(post.u[i][d], post.w[i]);
+    ParameterEstimate e;
+    e.key = p.parameters[d].key;
+    e.best = p.parameters[d].value(post.mode[d]);
+    const double lo = stats::weighted_quantile(vw, 0.025), hi = stats::weighted_quantile(vw, 0.975);
+    e.median = p.parameters[d].value(stats::weighted_quantile(vw, 0.5));
+    e.lo95 = p.parameters[d].value(lo);
+    e.hi95 = p.parameters[d].value(hi);
+    e.interval_fraction = hi - lo;
+    e.determined = e.interval_fraction <= 0.8;
+    const double edge = 0.01 * (trusted.hi[d] - trusted.lo[d]);
+    if ((lo - trusted.lo[d] < edge && trusted.lo[d] > 0) || (trusted.hi[d] - hi < edge && trusted.hi[d] < 1))
+      out.notices.push_back(e.key + ": the part's posterior reaches the edge of the box the response surface is trusted in");
+    out.parameters.push_back(e);
+    out.best.push_back(e.best);
+  }
+  return out;
 }
 
 CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runner,

@@ -207,6 +207,98 @@ double chi2_per_dof_of(const CampaignResult& r) {
 
 }  // namespace
 
+HeldOut held_out_checks(const CalibrationProblem& base, const CampaignResult& baseline, const std::string& model,
+                        const CalibrationProblem& p, const CampaignResult& r, const TaskRunner& runner) {
+  HeldOut h;
+  h.model = model;
+  // Each feature's recording and phase (the same for base and p: a candidate adds no feature).
+  const std::vector<Feature> features = base.features();
+  std::vector<size_t> recording_of;
+  for (size_t k = 0; k < base.recordings.size(); ++k)
+    recording_of.insert(recording_of.end(), base.recordings[k].features.size(), k);
+  const size_t n = features.size();
+  struct Part {
+    std::string kind, name;
+    std::vector<bool> fit, held;
+  };
+  std::vector<Part> parts;
+  const std::vector<double> peaks = base.peaks_N();
+  if (peaks.size() >= 2)
+    for (double peak : peaks) {
+      Part q{"peak", "peak_" + std::to_string(static_cast<long long>(std::llround(peak))) + "N", std::vector<bool>(n), std::vector<bool>(n)};
+      for (size_t f = 0; f < n; ++f) {
+        const bool mine = base.recordings[recording_of[f]].peak_force_N == peak;
+        q.fit[f] = mine;
+        q.held[f] = !mine;
+      }
+      parts.push_back(q);
+    }
+  auto loading = [](const std::string& phase) { return phase.rfind("loading", 0) == 0 || phase == "peak"; };
+  auto unloading = [](const std::string& phase) { return phase == "unloading" || phase == "permanent"; };
+  {
+    Part l{"branch", "loading", std::vector<bool>(n), std::vector<bool>(n)}, u{"branch", "unloading", std::vector<bool>(n), std::vector<bool>(n)};
+    for (size_t f = 0; f < n; ++f) {
+      l.fit[f] = u.held[f] = loading(features[f].phase);
+      l.held[f] = u.fit[f] = unloading(features[f].phase);
+    }
+    parts.push_back(l);
+    parts.push_back(u);
+  }
+  // The parts' fits, then one batch of real runs: every part's fit on every seed.
+  std::vector<EvaluationTask> tasks;
+  for (const Part& q : parts) {
+    PartCheck c;
+    c.kind = q.kind;
+    c.part = q.name;
+    c.features_fit = static_cast<size_t>(std::count(q.fit.begin(), q.fit.end(), true));
+    c.features_held_out = static_cast<size_t>(std::count(q.held.begin(), q.held.end(), true));
+    try {
+      c.fit = fit_part(p, r, q.fit);
+      c.ok = true;
+      for (auto seed : p.seeds) tasks.push_back({c.fit.best, seed, false});
+    } catch (const std::exception& e) {
+      c.error = e.what();
+    }
+    h.parts.push_back(c);
+  }
+  std::vector<EvaluationResult> res;
+  if (!tasks.empty()) runner(tasks, res, [](size_t) {});
+  size_t t = 0;
+  for (size_t k = 0; k < parts.size(); ++k) {
+    PartCheck& c = h.parts[k];
+    if (!c.ok) continue;
+    std::vector<double> mean(n, 0.0);
+    for (size_t s = 0; s < p.seeds.size(); ++s, ++t) {
+      if (!res[t].ok) {
+        c.ok = false;
+        c.error = res[t].error;
+        continue;
+      }
+      for (size_t f = 0; f < n; ++f) mean[f] += res[t].features[f] / double(p.seeds.size());
+    }
+    if (!c.ok) continue;
+    c.chi2_fit = chi2_under(base, baseline, mean, parts[k].fit);
+    c.chi2_held_out = chi2_under(base, baseline, mean, parts[k].held);
+    (c.kind == "peak" ? h.chi2_peaks : h.chi2_branches) += c.chi2_held_out;
+    (c.kind == "peak" ? h.features_peaks : h.features_branches) += c.features_held_out;
+  }
+  // Disagreement: a base parameter's 95 % intervals disjoint between two parts of one kind.
+  for (const std::string kind : {"peak", "branch"})
+    for (size_t a = 0; a < h.parts.size(); ++a)
+      for (size_t b = a + 1; b < h.parts.size(); ++b) {
+        const PartCheck &x = h.parts[a], &y = h.parts[b];
+        if (x.kind != kind || y.kind != kind || !x.ok || !y.ok) continue;
+        for (size_t j = 0; j < base.parameters.size(); ++j) {
+          const ParameterEstimate &px = x.fit.parameters[j], &py = y.fit.parameters[j];
+          if (px.hi95 < py.lo95 || py.hi95 < px.lo95)
+            h.disagreements.push_back(px.key + ": " + x.part + " " + std::to_string(px.best) + " [" + std::to_string(px.lo95) + ", " +
+                                      std::to_string(px.hi95) + "] vs " + y.part + " " + std::to_string(py.best) + " [" +
+                                      std::to_string(py.lo95) + ", " + std::to_string(py.hi95) + "]");
+        }
+      }
+  return h;
+}
+
 Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log) {
   auto say = [&](const std::string& m) {
@@ -279,20 +371,34 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
       answer = d.refits.size() - 1;
     }
   }
+  say("held-out checks of the baseline (each peak load and each branch calibrated alone)");
+  d.held_out_baseline = held_out_checks(base, d.baseline, "baseline", base, d.baseline, runners("heldout_baseline", base));
+  if (answer) {
+    const auto& [c, r] = d.refits[*answer];
+    say("held-out checks of " + c.name);
+    const CalibrationProblem p = with_candidate(base, c);
+    d.held_out_answer = held_out_checks(base, d.baseline, c.name, p, r, runners("heldout_" + c.name, p));
+  }
+  for (const auto& x : d.held_out_baseline.disagreements)
+    d.notes.push_back("the baseline's parameters disagree between parts of the data (a sign of missing physics): " + x);
   if (answer) {
     d.verdict = "mechanism";
-    // After: the answer's χ² under the baseline's noise, on the baseline's dof less its one parameter.
+    // After: the answer's own misfit, under the noise measured at its best fit (as the baseline's
+    // misfit is under the noise at the baseline's): the goodness of fit of each model. Under the
+    // baseline's noise too (the likelihood ratio's terms).
+    const CampaignResult& r = d.refits[*answer].second;
+    d.misfit_after = chi2_per_dof_of(r);
     const double chi_after = d.refit_scores[*answer].chi2;
     const double dof_after = d.baseline.misfit["total"]["dof"].get<double>() - 1.0;
-    d.misfit_after = chi_after / std::max(1.0, dof_after);
-    const double p_after = dof_after > 0 ? boost::math::gamma_q(0.5 * dof_after, 0.5 * chi_after) : 0.0;
+    d.misfit_after_baseline_noise = chi_after / std::max(1.0, dof_after);
+    const double p_after = r.misfit.contains("total") ? r.misfit["total"]["p_value"].get<double>() : 0.0;
     if (p_after < 0.05) d.notes.push_back(d.mechanism + " explains part of the misfit; a significant misfit remains (p = " + std::to_string(p_after) + ")");
   } else if (base_p >= 0.05 && !any_phase_significant(d.located)) {
     d.verdict = "none";
-    d.misfit_after = d.misfit_before;
+    d.misfit_after = d.misfit_after_baseline_noise = d.misfit_before;
   } else {
     d.verdict = "unexplained";
-    d.misfit_after = d.misfit_before;
+    d.misfit_after = d.misfit_after_baseline_noise = d.misfit_before;
     std::string where;
     if (d.located.contains("phases"))
       for (const auto& ph : d.located["phases"])
@@ -308,6 +414,10 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
   j["mechanism"] = d.mechanism.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.mechanism);
   j["misfit_before"] = d.misfit_before;
   j["misfit_after"] = d.misfit_after;
+  j["misfit_after_under_baseline_noise"] = d.misfit_after_baseline_noise;
+  j["misfit_note"] =
+      "chi2/dof of each model at its best fit under the noise measured there (scatter between packs at that point, the "
+      "seed mean's error, the sensors'); misfit_after_under_baseline_noise: the answer's under the baseline's noise";
   j["located"] = d.located;
   j["notes"] = d.notes;
   for (const auto& s : d.screening) {
@@ -341,6 +451,29 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
+  auto held_json = [](const HeldOut& h) {
+    nlohmann::json e = {{"model", h.model},
+                        {"chi2_held_out_peaks", h.chi2_peaks},
+                        {"features_held_out_peaks", h.features_peaks},
+                        {"chi2_held_out_branches", h.chi2_branches},
+                        {"features_held_out_branches", h.features_branches},
+                        {"disagreements", h.disagreements},
+                        {"parts", nlohmann::json::array()}};
+    for (const auto& c : h.parts) {
+      nlohmann::json x = {{"kind", c.kind}, {"part", c.part}, {"ok", c.ok}, {"chi2_fit", c.chi2_fit}, {"features_fit", c.features_fit},
+                          {"chi2_held_out", c.chi2_held_out}, {"features_held_out", c.features_held_out}, {"notices", c.fit.notices}};
+      if (!c.ok) x["error"] = c.error;
+      for (const auto& p : c.fit.parameters) x["parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}});
+      e["parts"].push_back(x);
+    }
+    return e;
+  };
+  j["held_out"] = {{"baseline", held_json(d.held_out_baseline)}};
+  if (!d.held_out_answer.model.empty()) j["held_out"]["answer"] = held_json(d.held_out_answer);
+  j["held_out"]["note"] =
+      "each peak load's recordings (when there are two or more) and each branch (loading: loading phases and peak; unloading: "
+      "unloading and permanent) calibrated alone from the model's runs (response surface, no new run), the fit run on the "
+      "calibration's seeds, and the rest of the data predicted: chi2 of the held-out features under the baseline's noise";
   j["baseline_parameters"] = nlohmann::json::array();
   for (const auto& p : d.baseline.parameters) j["baseline_parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}});
   j["fingerprint"] = base.fingerprint();

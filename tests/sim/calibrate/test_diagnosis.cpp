@@ -28,31 +28,35 @@ std::vector<double> response(double a, double b, double m, double q) {
   return y;
 }
 
-std::vector<double> simulate(const std::map<std::string, double>& v, std::uint64_t seed) {
+// The recordings' features on one packing seed. `press_scale` per recording: how much of the press
+// it sees (1 each by default; a press frame's share grows with the peak load, so a recording to half
+// the load sees half).
+std::vector<double> simulate(const std::map<std::string, double>& v, std::uint64_t seed, const std::vector<double>& press_scale = {1.0, 1.0}) {
   auto get = [&](const char* k) { return v.count(k) ? v.at(k) : 0.0; };
-  const auto one = response(get("a"), get("b"), get("m"), get("q"));
   stats::SplitMix rng(seed * 7919 + 3);
   auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
   std::vector<double> y;
   for (int r = 0; r < kRecordings; ++r) {
+    const auto one = response(get("a"), get("b"), get("m") * press_scale[static_cast<size_t>(r)], get("q"));
     const double common = 0.08 * normal();
     for (int f = 0; f < kFeatures; ++f) y.push_back(one[f] + common + 0.05 * normal());
   }
   return y;
 }
 
-CalibrationProblem problem(const std::map<std::string, double>& truth, std::uint64_t recording_seed) {
+CalibrationProblem problem(const std::map<std::string, double>& truth, std::uint64_t recording_seed,
+                           const std::vector<double>& peaks_N = {1e4, 1e4}) {
   CalibrationProblem p;
   p.seeds = {1, 2};
   p.scatter_seeds = {3, 4, 5, 6, 7, 8};
   p.spec.load_levels = {0.1, 0.5, 0.9};
   p.spec.unload_levels = {0.5, 0.05};
   p.parameters = {{"a", 1.0, 3.0, false}, {"b", 0.1, 10.0, true}};
-  const auto y = simulate(truth, recording_seed);
+  const auto y = simulate(truth, recording_seed, {peaks_N[0] / 1e4, peaks_N[1] / 1e4});
   for (int r = 0; r < kRecordings; ++r) {
     RecordingInput in;
     in.spec = p.spec;
-    in.peak_force_N = 1e4;
+    in.peak_force_N = peaks_N[static_cast<size_t>(r)];
     in.features.assign(y.begin() + r * kFeatures, y.begin() + (r + 1) * kFeatures);
     in.sensor_cov.assign(kFeatures * kFeatures, 0.0);
     for (int i = 0; i < kFeatures; ++i) in.sensor_cov[i * (kFeatures + 1)] = 1e-4;
@@ -70,14 +74,15 @@ std::vector<Candidate> candidates() {
 RunnerFactory runners() {
   return [](const std::string&, const CalibrationProblem& p) -> TaskRunner {
     const auto params = p.parameters;
-    return [params](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+    const std::vector<double> scale = {p.recordings[0].peak_force_N / 1e4, p.recordings[1].peak_force_N / 1e4};
+    return [params, scale](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
                     const std::function<void(size_t)>& done) {
       results.resize(tasks.size());
       for (size_t i = 0; i < tasks.size(); ++i) {
         std::map<std::string, double> v;
         for (size_t j = 0; j < params.size(); ++j) v[params[j].key] = tasks[i].values[j];
         results[i].ok = true;
-        results[i].features = simulate(v, tasks[i].seed);
+        results[i].features = simulate(v, tasks[i].seed, scale);
         done(i);
       }
     };
@@ -131,4 +136,65 @@ TEST_CASE("diagnosis names a concealed mechanism at two magnitudes, not the othe
   // The screening with the base parameters refitted finds the press far more often than with them held.
   CHECK(press_seen_refitted >= 10);
   CHECK(press_seen_refitted > press_seen_held);
+}
+
+TEST_CASE("diagnosis: each peak load calibrated alone predicts the other better once the concealed mechanism is on",
+          "[sim][calibrate][diagnose]") {
+  // One recording to 5 kN and one to 10 kN: the press (a frame in series) shows half its effect at the
+  // lower peak, so no setting of the base parameters fits both peaks, and a calibration on one peak
+  // mispredicts the other; with the press free, it predicts it. Controls (no press): the held-out
+  // peak is predicted within the noise, and the answer is not a mechanism.
+  DiagnosisSettings settings;
+  int named = 0, better = 0, trials = 0, control_none = 0, control_fine = 0, controls = 0;
+  std::string table;
+  for (int k = 0; k < 6; ++k) {
+    const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", 1.5}}, 5001 + static_cast<std::uint64_t>(k), {5e3, 1e4});
+    const Diagnosis d = diagnose(p, candidates(), settings, runners());
+    ++trials;
+    REQUIRE(d.held_out_baseline.parts.size() == 4);  // two peaks, two branches
+    CHECK(d.held_out_baseline.parts[0].part == "peak_5000N");
+    CHECK(d.held_out_baseline.features_peaks == 12);
+    if (d.verdict == "mechanism" && d.mechanism == "press") {
+      ++named;
+      REQUIRE(d.held_out_answer.model == "press");
+      better += d.held_out_answer.chi2_peaks < d.held_out_baseline.chi2_peaks;
+      table += "press: held-out peaks chi2 " + std::to_string(d.held_out_baseline.chi2_peaks) + " -> " + std::to_string(d.held_out_answer.chi2_peaks) + "\n";
+    }
+  }
+  for (int k = 0; k < 6; ++k) {
+    const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}}, 6001 + static_cast<std::uint64_t>(k), {5e3, 1e4});
+    const Diagnosis d = diagnose(p, candidates(), settings, runners());
+    ++controls;
+    control_none += d.verdict == "none";
+    // Predicted within the noise: chi2 per held-out feature below 2 (its mean is about 1).
+    control_fine += d.held_out_baseline.chi2_peaks < 2.0 * double(d.held_out_baseline.features_peaks);
+    CHECK(d.held_out_answer.model.empty() == (d.verdict != "mechanism"));
+    table += "control: held-out peaks chi2 " + std::to_string(d.held_out_baseline.chi2_peaks) + ", verdict " + d.verdict + "\n";
+  }
+  INFO(table);
+  CHECK(named >= 5);
+  CHECK(better == named);
+  CHECK(control_none >= 5);
+  CHECK(control_fine >= 5);
+}
+
+TEST_CASE("fit_part: one recording's features alone give that recording's parameters", "[sim][calibrate]") {
+  // Two recordings made with different a (the stand-in's recordings share the truth, so here the second
+  // recording's features are replaced by those of a = 2.6): the calibration on all of them lands in
+  // between; on each alone, near each's own a.
+  CalibrationProblem p = problem({{"a", 1.6}, {"b", 1.0}}, 7001);
+  const auto other = simulate({{"a", 2.6}, {"b", 1.0}}, 7002);
+  p.recordings[1].features.assign(other.begin() + kFeatures, other.end());
+  const CampaignResult r = run_campaign(p, runners()("baseline", p));
+  std::vector<bool> first(2 * kFeatures, false), second(2 * kFeatures, false);
+  for (int f = 0; f < kFeatures; ++f) first[static_cast<size_t>(f)] = second[static_cast<size_t>(kFeatures + f)] = true;
+  const PartialFit a = fit_part(p, r, first), b = fit_part(p, r, second);
+  INFO("all " << r.parameters[0].best << ", first " << a.best[0] << " [" << a.parameters[0].lo95 << ", " << a.parameters[0].hi95
+              << "], second " << b.best[0] << " [" << b.parameters[0].lo95 << ", " << b.parameters[0].hi95 << "]");
+  CHECK(a.features == kFeatures);
+  CHECK(std::abs(a.best[0] - 1.6) < 0.25);
+  CHECK(std::abs(b.best[0] - 2.6) < 0.25);
+  CHECK(a.parameters[0].hi95 < b.parameters[0].lo95);  // the two parts disagree
+  CHECK_THROWS(fit_part(p, r, std::vector<bool>(2 * kFeatures, false)));
+  CHECK_THROWS(fit_part(p, r, std::vector<bool>(3, true)));
 }

@@ -60,6 +60,25 @@ void write_report(const std::string& dir, const nlohmann::json& j) {
                       num(r["misfit"]["total"]["chi2_per_dof"].get<double>()), num(r["chi2_drop"].get<double>()), report::html_escape(pars)});
     }
   body << "<h2>Refits</h2>\n" << report::html_table({"candidate", "chi2/dof", "chi2 drop", "parameters (best [95 %])"}, rows, 1, 3);
+  rows.clear();
+  for (const char* model : {"baseline", "answer"}) {
+    if (!j["held_out"].contains(model)) continue;
+    const auto& h = j["held_out"][model];
+    for (const auto& c : h["parts"]) {
+      std::string pars;
+      if (c.contains("parameters"))
+        for (const auto& p : c["parameters"]) pars += p["key"].get<std::string>() + " " + num(p["best"].get<double>()) + " [" + num(p["lo95"].get<double>()) + ", " + num(p["hi95"].get<double>()) + "]; ";
+      const bool ok = c["ok"].get<bool>();
+      rows.push_back({report::html_escape(h["model"].get<std::string>()), report::html_escape(c["part"].get<std::string>()),
+                      ok ? num(c["chi2_fit"].get<double>()) + " / " + std::to_string(c["features_fit"].get<int>()) : "failed",
+                      ok ? num(c["chi2_held_out"].get<double>()) + " / " + std::to_string(c["features_held_out"].get<int>()) : "-",
+                      report::html_escape(ok ? pars : c.value("error", ""))});
+    }
+  }
+  body << "<h2>Held out: each peak load and each branch calibrated alone</h2>\n<p>"
+       << report::html_escape(j["held_out"]["note"].get<std::string>()) << ". A model that predicts the held-out part better is "
+       << "the better model; base parameters that disagree between parts point at missing physics.</p>\n"
+       << report::html_table({"model", "calibrated on", "chi2 / features (own part)", "chi2 / features (held out)", "parameters (best [95 %])"}, rows, 2, 4);
   body << "<p>Baseline calibration: <a href=\"baseline/report.html\">baseline/report.html</a>; every number: "
           "<a href=\"diagnosis.json\">diagnosis.json</a>.</p>\n";
   const std::string page = report::html_page("Diagnosis", body.str());
@@ -140,6 +159,13 @@ int run(Args& args) {
   for (const auto& s : d.screening)
     std::printf("screen %-20s chi2 drop %s (base held: %s)%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-",
                 s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
+  for (const char* model : {"baseline", "answer"})
+    if (j["held_out"].contains(model)) {
+      const auto& h = j["held_out"][model];
+      std::printf("held out (%s): peaks chi2 %s over %d features, branches chi2 %s over %d features\n", h["model"].get<std::string>().c_str(),
+                  num(h["chi2_held_out_peaks"].get<double>()).c_str(), h["features_held_out_peaks"].get<int>(),
+                  num(h["chi2_held_out_branches"].get<double>()).c_str(), h["features_held_out_branches"].get<int>());
+    }
   std::printf("verdict: %s%s; misfit chi2/dof %.3g before, %.3g after\n", d.verdict.c_str(),
               d.mechanism.empty() ? "" : (" (" + d.mechanism + ")").c_str(), d.misfit_before, d.misfit_after);
   std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s)\n", dir.c_str(), wall);

@@ -83,6 +83,23 @@ size_t campaign_runs(const CalibrationProblem& p);
 // χ² of seed-mean features against the recordings of `p` with the noise Σ of `noise` (another
 // campaign's: a diagnosis compares its refits with the baseline under the baseline's noise, so that
 // the difference is a likelihood ratio, not a change of Σ), weighted by p's phase weights.
-double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features);
+// With `keep` (one flag per feature), only the kept features count (a part of the data: one peak's
+// recordings, one branch).
+double chi2_under(const CalibrationProblem& p, const CampaignResult& noise, const std::vector<double>& mean_features,
+                  const std::vector<bool>& keep = {});
+
+// A calibration on a part of the features (`keep`: one flag per feature) from a finished campaign's
+// runs, with no new run: the response surface refitted to the campaign's points in the box it was
+// trusted in, the misfit of the kept features alone under the campaign's noise restricted to them,
+// the posterior integrated as the campaign's. A diagnosis calibrates each peak and each branch alone:
+// base parameters that disagree between parts are a sign of missing physics, and the fit of one part
+// predicts the others (held out).
+struct PartialFit {
+  std::vector<ParameterEstimate> parameters;
+  std::vector<double> best;  // the posterior's mode, in the parameters' units
+  size_t features = 0;       // kept (weight > 0)
+  std::vector<std::string> notices;
+};
+PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const std::vector<bool>& keep);
 
 }  // namespace ballast::sim

@@ -65,6 +65,39 @@ struct DiagnosisSettings {
   double significance_drop = 2.71;    // the refit's χ² drop that names a mechanism
 };
 
+// One part of the data calibrated alone: one peak load's recordings, or one branch of every
+// recording (loading: the loading phases and the peak; unloading: unloading and permanent). The part's
+// fit (fit_part: from the model's campaign, no new run for the fit itself) is run for real on the
+// campaign's seeds, and the rest of the data, held out, is predicted from it.
+struct PartCheck {
+  std::string kind;  // "peak" or "branch"
+  std::string part;  // "peak_5000N", "loading", "unloading"
+  PartialFit fit;
+  bool ok = false;
+  std::string error;
+  // At the part's fit (real runs), under the baseline's noise: χ² of the part's own features and of
+  // the held-out rest, and how many features each has.
+  double chi2_fit = 0.0, chi2_held_out = 0.0;
+  size_t features_fit = 0, features_held_out = 0;
+};
+
+struct HeldOut {
+  std::string model;  // "baseline" or the candidate's name
+  std::vector<PartCheck> parts;
+  // Summed over the peak parts (recordings with two or more peak loads): how well each peak load is
+  // predicted by a calibration on the others; the same for the branches.
+  double chi2_peaks = 0.0, chi2_branches = 0.0;
+  size_t features_peaks = 0, features_branches = 0;
+  // Base parameters whose 95 % intervals are disjoint between the parts of one kind: a sign of
+  // missing physics even where the overall fit looks fine.
+  std::vector<std::string> disagreements;
+};
+
+// The held-out checks of a model (the baseline, or a refit with problem `p` and campaign `r`), scored
+// under the baseline's noise; `runner` runs the parts' fits on p's seeds.
+HeldOut held_out_checks(const CalibrationProblem& base, const CampaignResult& baseline, const std::string& model,
+                        const CalibrationProblem& p, const CampaignResult& r, const TaskRunner& runner);
+
 struct Diagnosis {
   CampaignResult baseline;
   std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
@@ -80,7 +113,12 @@ struct Diagnosis {
   std::string verdict;       // "mechanism", "none" or "unexplained"
   std::string mechanism;     // the named candidate (verdict "mechanism")
   nlohmann::json located;    // phases and features whose misfit is significant at the baseline
-  double misfit_before = 0.0, misfit_after = 0.0;  // χ²/dof at the baseline's and the answer's best fit
+  // χ²/dof at the baseline's and the answer's best fit, each under the noise measured at its own best
+  // fit; and the answer's under the baseline's noise.
+  double misfit_before = 0.0, misfit_after = 0.0, misfit_after_baseline_noise = 0.0;
+  // Each peak load and each branch calibrated alone and the rest predicted: for the baseline, and
+  // for the answer (verdict "mechanism").
+  HeldOut held_out_baseline, held_out_answer;
   std::vector<std::string> notes;
 };
 

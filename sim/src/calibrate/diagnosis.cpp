@@ -299,6 +299,79 @@ HeldOut held_out_checks(const CalibrationProblem& base, const CampaignResult& ba
   return h;
 }
 
+std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::string& model, const std::vector<double>& values,
+                                   const TaskRunner& runner) {
+  std::vector<std::uint64_t> seeds = p.seeds;
+  seeds.insert(seeds.end(), p.scatter_seeds.begin(), p.scatter_seeds.end());
+  std::vector<EvaluationTask> tasks;
+  for (auto seed : seeds) tasks.push_back({values, seed, true});
+  std::vector<EvaluationResult> res;
+  runner(tasks, res, [](size_t) {});
+  constexpr int kLevels = 40;
+  std::vector<CurveBand> out;
+  for (double peak : p.peaks_N()) {
+    CurveBand b;
+    b.model = model;
+    b.peak_N = peak;
+    const double seat_F = p.spec.seating_fraction * peak;
+    for (int i = 0; i < kLevels; ++i) {
+      b.load_force_N.push_back(seat_F + (peak - seat_F) * i / (kLevels - 1.0));
+      b.unload_force_N.push_back(peak - (peak - seat_F) * i / (kLevels - 1.0));
+    }
+    // Per pack: the travel from seating at each level (NaN where the branch does not reach it).
+    std::vector<std::vector<double>> load, unload;
+    for (const auto& r : res) {
+      if (!r.ok) continue;
+      for (const auto& c : r.curves) {
+        if (c.peak_target_N != peak) continue;
+        const size_t n = c.travel_m.size();
+        auto reach = [&](double F, bool down) {
+          bool after_peak = false;
+          for (size_t i = 1; i < n; ++i) {
+            if (!down && c.unloading[i]) break;
+            if (down && !c.unloading[i]) continue;
+            if (down && !after_peak) {
+              after_peak = true;
+              if (c.force_N[i - 1] <= F) return c.travel_m[i - 1];
+            }
+            const double f0 = c.force_N[i - 1], f1 = c.force_N[i];
+            if ((!down && f0 < F && f1 >= F) || (down && f0 > F && f1 <= F)) {
+              const double t = f1 != f0 ? (F - f0) / (f1 - f0) : 1.0;
+              return c.travel_m[i - 1] + t * (c.travel_m[i] - c.travel_m[i - 1]);
+            }
+          }
+          return std::nan("");
+        };
+        const double seat = n && c.force_N.front() >= seat_F ? c.travel_m.front() : reach(seat_F, false);
+        if (!std::isfinite(seat)) continue;
+        std::vector<double> l, u;
+        for (int i = 0; i < kLevels; ++i) {
+          l.push_back(reach(b.load_force_N[static_cast<size_t>(i)], false) - seat);
+          u.push_back(reach(b.unload_force_N[static_cast<size_t>(i)], true) - seat);
+        }
+        load.push_back(l);
+        unload.push_back(u);
+      }
+    }
+    b.packs = static_cast<int>(load.size());
+    auto stats_of = [&](const std::vector<std::vector<double>>& x, std::vector<double>& mean, std::vector<double>& sd) {
+      for (int i = 0; i < kLevels; ++i) {
+        double s1 = 0, s2 = 0;
+        int k = 0;
+        for (const auto& v : x)
+          if (std::isfinite(v[static_cast<size_t>(i)])) s1 += v[static_cast<size_t>(i)], s2 += v[static_cast<size_t>(i)] * v[static_cast<size_t>(i)], ++k;
+        const double m = k ? s1 / k : std::nan("");
+        mean.push_back(m);
+        sd.push_back(k > 1 ? std::sqrt(std::max(0.0, (s2 - k * m * m) / (k - 1))) : std::nan(""));
+      }
+    };
+    stats_of(load, b.load_mean_m, b.load_sd_m);
+    stats_of(unload, b.unload_mean_m, b.unload_sd_m);
+    out.push_back(b);
+  }
+  return out;
+}
+
 Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log) {
   auto say = [&](const std::string& m) {
@@ -381,6 +454,13 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   }
   for (const auto& x : d.held_out_baseline.disagreements)
     d.notes.push_back("the baseline's parameters disagree between parts of the data (a sign of missing physics): " + x);
+  say("seed bands of the baseline's best fit" + std::string(answer ? " and the answer's" : ""));
+  d.bands = curve_bands(base, "baseline", bbest.values, runners("band_baseline", base));
+  if (answer) {
+    const auto& [c, r] = d.refits[*answer];
+    const CalibrationProblem p = with_candidate(base, c);
+    for (auto& b : curve_bands(p, c.name, r.points[r.best_point].values, runners("band_" + c.name, p))) d.bands.push_back(b);
+  }
   if (answer) {
     d.verdict = "mechanism";
     // After: the answer's own misfit, under the noise measured at its best fit (as the baseline's
@@ -474,6 +554,21 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "each peak load's recordings (when there are two or more) and each branch (loading: loading phases and peak; unloading: "
       "unloading and permanent) calibrated alone from the model's runs (response surface, no new run), the fit run on the "
       "calibration's seeds, and the rest of the data predicted: chi2 of the held-out features under the baseline's noise";
+  for (const auto& b : d.bands) {
+    auto mm = [](const std::vector<double>& v) {
+      std::vector<double> o;
+      for (double x : v) o.push_back(1e3 * x);
+      return o;
+    };
+    j["bands"].push_back({{"model", b.model},
+                          {"peak_N", b.peak_N},
+                          {"packs", b.packs},
+                          {"loading", {{"force_N", b.load_force_N}, {"travel_mean_mm", mm(b.load_mean_m)}, {"travel_sd_mm", mm(b.load_sd_m)}}},
+                          {"unloading", {{"force_N", b.unload_force_N}, {"travel_mean_mm", mm(b.unload_mean_m)}, {"travel_sd_mm", mm(b.unload_sd_m)}}}});
+  }
+  j["bands_note"] =
+      "the best fit of the baseline and of the answer run on every packing seed of the calibration (seeds and scatter seeds): "
+      "crosshead travel from the seating point (mm) at each force level, mean and sd between packs, per peak and branch";
   j["baseline_parameters"] = nlohmann::json::array();
   for (const auto& p : d.baseline.parameters) j["baseline_parameters"].push_back({{"key", p.key}, {"best", p.best}, {"lo95", p.lo95}, {"hi95", p.hi95}});
   j["fingerprint"] = base.fingerprint();

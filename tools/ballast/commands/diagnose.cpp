@@ -18,6 +18,7 @@
 #include "ballast/output/calibration_output.h"
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/report/html.h"
+#include "ballast/shape/report/plot.h"
 #include "ballast/sim/calibrate/diagnosis.h"
 
 namespace fs = std::filesystem;
@@ -27,7 +28,61 @@ namespace {
 
 std::string num(double v, int digits = 3) { return report::number_cell(v, digits); }
 
-void write_report(const std::string& dir, const nlohmann::json& j) {
+// Per peak load: the recordings tested to it over the seed bands (mean ± 2 sd between packs) of the
+// baseline's and the answer's best fits, travel from the seating point.
+std::vector<std::string> band_plots(const sim::Diagnosis& d, const sim::CalibrationProblem& p) {
+  std::vector<report::Plot> plots;
+  const char* colors[] = {"#1f77b4", "#d62728"};
+  for (double peak : p.peaks_N()) {
+    report::Plot pl;
+    pl.title = "to " + num(peak / 1e3) + " kN: recordings (black) over the seed bands (mean, mean +/- 2 sd between packs)";
+    pl.xlabel = "crosshead travel from seating (mm)";
+    pl.ylabel = "force (kN)";
+    pl.width_px = 640, pl.height_px = 400;
+    for (const auto& rec : p.recordings) {
+      if (rec.peak_force_N != peak) continue;
+      report::Series rs;
+      rs.title = plots.empty() && pl.series.empty() ? "recording" : "";
+      rs.color = "#000000";
+      rs.line_width = 1.0;
+      const double F = rec.spec.seating_fraction * rec.peak_force_N;
+      double seat = rec.recording.samples.empty() ? 0.0 : rec.recording.samples.front().displacement_m;
+      for (const auto& smp : rec.recording.samples) {
+        if (smp.unloading) break;
+        if (smp.force_N >= F) {
+          seat = smp.displacement_m;
+          break;
+        }
+      }
+      const size_t every = std::max<size_t>(1, rec.recording.samples.size() / 800);
+      for (size_t i = 0; i < rec.recording.samples.size(); i += every)
+        rs.x.push_back(1e3 * (rec.recording.samples[i].displacement_m - seat)), rs.y.push_back(1e-3 * rec.recording.samples[i].force_N);
+      pl.series.push_back(std::move(rs));
+    }
+    int m = 0;
+    for (const auto& b : d.bands) {
+      if (b.peak_N != peak) continue;
+      for (int k = -1; k <= 1; ++k) {
+        report::Series sr;
+        sr.title = k == 0 ? b.model + " (" + std::to_string(b.packs) + " packs)" : "";
+        sr.color = colors[m % 2];
+        sr.line_width = k == 0 ? 2.0 : 0.8;
+        auto add = [&](const std::vector<double>& f, const std::vector<double>& mean, const std::vector<double>& sd) {
+          for (size_t i = 0; i < f.size(); ++i)
+            if (std::isfinite(mean[i]) && std::isfinite(sd[i])) sr.x.push_back(1e3 * (mean[i] + 2.0 * k * sd[i])), sr.y.push_back(1e-3 * f[i]);
+        };
+        add(b.load_force_N, b.load_mean_m, b.load_sd_m);
+        add(b.unload_force_N, b.unload_mean_m, b.unload_sd_m);
+        if (!sr.x.empty()) pl.series.push_back(std::move(sr));
+      }
+      ++m;
+    }
+    plots.push_back(std::move(pl));
+  }
+  return report::render_svgs(plots);
+}
+
+void write_report(const std::string& dir, const nlohmann::json& j, const std::vector<std::string>& band_svgs) {
   std::ostringstream body;
   body << "<h1>Diagnosis</h1>\n<p><b>Verdict: " << report::html_escape(j["verdict"].get<std::string>());
   if (!j["mechanism"].is_null()) body << " &mdash; " << report::html_escape(j["mechanism"].get<std::string>());
@@ -35,6 +90,9 @@ void write_report(const std::string& dir, const nlohmann::json& j) {
        << ", after " << num(j["misfit_after"].get<double>()) << ".</p>\n<p>" << report::html_escape(j["rule"].get<std::string>())
        << "</p>\n";
   for (const auto& n : j["notes"]) body << "<p class=\"warn\">" << report::html_escape(n.get<std::string>()) << "</p>\n";
+  body << "<h2>The recordings against the baseline" << (j["mechanism"].is_null() ? "" : " and the answer") << "</h2>\n<p>"
+       << report::html_escape(j["bands_note"].get<std::string>()) << ".</p>\n";
+  for (const auto& svg : band_svgs) body << svg << "\n";
   std::vector<std::vector<std::string>> rows;
   if (j["located"].contains("phases"))
     for (const auto& p : j["located"]["phases"])
@@ -154,7 +212,7 @@ int run(Args& args) {
   j["report"] = "report.html";
   j["tool"] = std::string("ballast diagnose ") + BALLAST_VERSION;
   j["timing"] = timing;
-  write_report(dir, j);
+  write_report(dir, j, band_plots(d, base));
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)
     std::printf("screen %-20s chi2 drop %s (base held: %s)%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-",

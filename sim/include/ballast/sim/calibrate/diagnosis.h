@@ -98,6 +98,21 @@ struct HeldOut {
 HeldOut held_out_checks(const CalibrationProblem& base, const CampaignResult& baseline, const std::string& model,
                         const CalibrationProblem& p, const CampaignResult& r, const TaskRunner& runner);
 
+// A model's best fit run on every packing seed its campaign used (the seeds and the scatter seeds),
+// reduced per peak load to a band: at each force level the crosshead travel from the seating point
+// (the loading branch's first reach of seating_fraction x peak) on the loading and on the unloading
+// branch, its mean and standard deviation between packs (a recording is another pack: about 95 % of
+// recordings lie within mean ± 2 sd where the model is right).
+struct CurveBand {
+  std::string model;
+  double peak_N = 0.0;
+  int packs = 0;
+  std::vector<double> load_force_N, load_mean_m, load_sd_m;
+  std::vector<double> unload_force_N, unload_mean_m, unload_sd_m;
+};
+std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::string& model, const std::vector<double>& values,
+                                   const TaskRunner& runner);
+
 struct Diagnosis {
   CampaignResult baseline;
   std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
@@ -119,6 +134,8 @@ struct Diagnosis {
   // Each peak load and each branch calibrated alone and the rest predicted: for the baseline, and
   // for the answer (verdict "mechanism").
   HeldOut held_out_baseline, held_out_answer;
+  // The seed bands of the baseline's and the answer's best fits, per peak (for the report's overlays).
+  std::vector<CurveBand> bands;
   std::vector<std::string> notes;
 };
 

@@ -6,6 +6,8 @@
 #   - concealed: the verdict names frame_compliance, its 95 % interval holds 3e6 and the misfit falls;
 #   - control: no mechanism is named;
 #   - both write diagnosis.json and report.html, every screened candidate with its score;
+#   - the report's figures (the recordings over the seed bands) render in headless Chromium;
+#   - mpirun -np 2 gives the control's diagnosis.json with the same numbers as the serial run;
 #   - an unknown --candidates name is one line and exit 2.
 set -euo pipefail
 ballast=$1
@@ -14,6 +16,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 . "$src/tests/cli/lib/expect_bad.sh"
+. "$src/tests/cli/lib/resources.sh"
 
 make_case() {  # NAME EXTRA_TRUTH_LINE
   mkdir -p "$tmp/$1"
@@ -63,6 +66,33 @@ EOT
 j=$tmp/control/dg/diagnosis.json
 [ "$(json "$j" 'j["verdict"]')" != mechanism ] || fail "control: a mechanism was named: $(json "$j" 'j["mechanism"]')"
 
+# The report in headless Chromium: loaded, no script error, the seed-band figure present.
+[ "$(json "$tmp/frame/dg/diagnosis.json" 'len(j["bands"])')" = 2 ] || fail "frame: expected the bands of the baseline and the answer"
+if need_program chromium_bin chromium chromium chromium-browser; then
+  timeout 120 "$chromium_bin" --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir="$tmp/chr" \
+    --dump-dom "file://$tmp/frame/dg/report.html" > "$tmp/dom.html" 2> "$tmp/chromium.log" || fail "chromium: $(tail -3 "$tmp/chromium.log")"
+  grep -q 'data-loaded="yes"' "$tmp/dom.html" || fail "the diagnosis report did not finish loading in chromium"
+  grep -q 'data-js-errors="0"' "$tmp/dom.html" || fail "script errors in the diagnosis report"
+  [ "$(grep -o '<svg' "$tmp/dom.html" | wc -l)" -ge 1 ] || fail "the diagnosis report has no figure"
+fi
+
+# MPI: the control again on two ranks (its packs are cached), the same numbers.
+if need_program mpirun openmpi-bin mpirun; then
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+    mpirun -np 2 "$ballast" diagnose --config "$tmp/control/calib.toml" --out "$tmp/control/mpi" \
+    --candidates frame_compliance,contact_plasticity --refits 1 > "$tmp/mpi.log" 2>&1 || fail "mpirun diagnose: $(tail -n 5 "$tmp/mpi.log")"
+  python3 - "$tmp/control/dg/diagnosis.json" "$tmp/control/mpi/diagnosis.json" <<'EOT' || fail "mpirun -np 2 diagnose differs from the serial one (above)"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert b["timing"]["mpi_ranks"] == 2, b["timing"]
+for x in (a, b):
+    x.pop("timing")
+for k in a:
+    assert a[k] == b.get(k), (k, str(a[k])[:300], str(b.get(k))[:300])
+EOT
+fi
+
 expect_bad "unknown candidate 'bogus'" diagnose --config "$tmp/frame/calib.toml" --out "$tmp/bad" --candidates bogus
 [ ! -e "$tmp/bad" ] || fail "a refused diagnose left $tmp/bad"
 echo "cli.diagnose: OK (frame: $(grep '^verdict' "$tmp/frame/dg.log"); control: $(grep '^verdict' "$tmp/control/dg.log"))"
+test_done

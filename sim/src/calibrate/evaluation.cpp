@@ -28,7 +28,9 @@ std::string EvaluationTask::key() const {
 }
 
 nlohmann::json to_json(const EvaluationTask& t) {
-  return {{"values", t.values}, {"seed", t.seed}, {"keep_curves", t.keep_curves}};
+  nlohmann::json j = {{"values", t.values}, {"seed", t.seed}, {"keep_curves", t.keep_curves}};
+  if (!t.model.empty()) j["model"] = t.model;
+  return j;
 }
 
 EvaluationTask task_from_json(const nlohmann::json& j) {
@@ -36,6 +38,7 @@ EvaluationTask task_from_json(const nlohmann::json& j) {
   t.values = j.at("values").get<std::vector<double>>();
   t.seed = j.at("seed").get<std::uint64_t>();
   t.keep_curves = j.at("keep_curves").get<bool>();
+  t.model = j.value("model", std::string());
   return t;
 }
 

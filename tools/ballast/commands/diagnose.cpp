@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -172,28 +173,54 @@ int run(Args& args) {
     if (chosen.empty()) throw CliError("--candidates: expected at least one of " + names);
     candidates = chosen;
   }
+  campaign::MpiSession mpi(nullptr, nullptr);
   const sim::CalibrationProblem base = sim::read_calibration(*config, args.positionals());
   const std::string dir = *out;
-  fs::create_directories(dir + "/baseline");
-  if (from) {
+  if (!(mpi.active() && mpi.rank() > 0)) fs::create_directories(dir + "/baseline");
+  if (from && !(mpi.active() && mpi.rank() > 0)) {
     // The calibration's runs are the baseline's: its journal is replayed, not rerun.
     const std::string target = dir + "/baseline/journal.jsonl";
     if (!fs::exists(target)) fs::copy_file(*from + "/journal.jsonl", target);
   }
-  const int threads = threads_opt > 0 ? static_cast<int>(threads_opt)
-                                      : base.threads > 0 ? base.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = threads_opt > 0 ? static_cast<int>(threads_opt) : base.threads > 0 ? base.threads : mpi.active() ? 1 : cores;
   campaign::PackStore packs(base, base.pack_cache.empty() ? dir + "/packs" : base.pack_cache);
-  std::deque<sim::CalibrationProblem> problems;
+  // One task function for every stage: a task names its model (empty: the base problem, else the
+  // candidate switched on), so that MPI ranks, which serve every stage, run it with the right physics
+  // on the baseline's packs (common random numbers).
+  std::map<std::string, sim::CalibrationProblem> models = {{"", base}};
+  for (const auto& c : candidates) models.emplace(c.name, sim::with_candidate(base, c));
+  const campaign::TaskFunction task = [&models, &packs](const sim::EvaluationTask& t) {
+    const auto it = models.find(t.model);
+    if (it == models.end()) {
+      sim::EvaluationResult r;
+      r.error = "unknown model '" + t.model + "'";
+      return r;
+    }
+    return sim::evaluate(it->second, packs.get(t.seed), t);
+  };
+  if (mpi.active() && mpi.rank() > 0) {
+    mpi.serve(task);
+    return 0;
+  }
+  const sim::TaskRunner inner = mpi.active() ? mpi.runner(threads, task) : campaign::local_runner(threads, task);
   std::deque<std::unique_ptr<campaign::Journal>> journals;
-  const sim::RunnerFactory factory = [&](const std::string& label, const sim::CalibrationProblem& p) {
-    problems.push_back(p);
-    const sim::CalibrationProblem* q = &problems.back();
+  const sim::RunnerFactory factory = [&](const std::string& label, const sim::CalibrationProblem& p) -> sim::TaskRunner {
+    // The model of problem p: the candidate whose parameter it frees beyond the base's.
+    std::string model;
+    if (p.parameters.size() > base.parameters.size())
+      for (const auto& c : candidates)
+        if (c.parameter.key == p.parameters.back().key) model = c.name;
     fs::create_directories(dir + "/" + label);
     const std::string path = dir + "/" + label + "/journal.jsonl";
-    journals.push_back(std::make_unique<campaign::Journal>(path, q->fingerprint(), fs::exists(path)));
-    // Every stage loads the baseline's packs (common random numbers), with its own physics.
-    campaign::TaskFunction task = [q, &packs](const sim::EvaluationTask& t) { return sim::evaluate(*q, packs.get(t.seed), t); };
-    return campaign::journaled(*journals.back(), campaign::local_runner(threads, task));
+    journals.push_back(std::make_unique<campaign::Journal>(path, p.fingerprint(), fs::exists(path)));
+    const sim::TaskRunner tagged = [inner, model](const std::vector<sim::EvaluationTask>& tasks, std::vector<sim::EvaluationResult>& results,
+                                                  const std::function<void(size_t)>& done) {
+      std::vector<sim::EvaluationTask> t = tasks;
+      for (auto& x : t) x.model = model;
+      inner(t, results, done);
+    };
+    return campaign::journaled(*journals.back(), tagged);
   };
   sim::DiagnosisSettings ds;
   ds.refits = static_cast<int>(refits);
@@ -204,7 +231,8 @@ int run(Args& args) {
     std::fflush(stdout);
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json timing = {{"wall_s", wall}, {"threads", threads}};
+  mpi.stop();
+  const nlohmann::json timing = {{"wall_s", wall}, {"threads_rank0", threads}, {"mpi_ranks", mpi.size()}};
   output::write_calibration_outputs(dir + "/baseline", base, d.baseline, BALLAST_VERSION, timing);
   for (const auto& [c, r] : d.refits)
     output::write_calibration_outputs(dir + "/refit_" + c.name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
@@ -236,6 +264,7 @@ const Command kDiagnose{
     "diagnose", "locate where the calibrated model misses, name the left-out mechanism, refit and show the fit improve",
     "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N]\n"
     "                        [--candidates NAME,...] [--threads N]\n"
+    "       mpirun -np N ballast diagnose ... (rank 0 runs the diagnosis, the other ranks its runs)\n"
     "\n"
     "Calibrates the base model (or replays the runs of --from, a calibrate --out folder), splits its misfit\n"
     "by phase and feature against the noise, screens each candidate mechanism (frame compliance, wall\n"

@@ -18,6 +18,9 @@ struct EvaluationTask {
   std::vector<double> values;  // the free parameters, in the problem's order (their own units)
   std::uint64_t seed = 0;      // the packing seed
   bool keep_curves = false;    // also return the curves (the best fit's runs, for the report)
+  // Which problem the task belongs to, for a runner that serves several (a diagnosis's stages over
+  // MPI: a candidate's name; empty: the base problem). Not part of the key: each journal holds one.
+  std::string model;
   // What identifies the task in a journal: the values' and seed's exact bits.
   std::string key() const;
 };

@@ -166,6 +166,35 @@ bool inside(const std::vector<double>& u, const Box& b, double margin) {
   return true;
 }
 
+// A point's place in the unit cube of p's free parameters (clamped to it).
+std::vector<double> units_of(const CalibrationProblem& p, const std::vector<double>& values) {
+  std::vector<double> u(p.parameters.size());
+  for (size_t i = 0; i < u.size(); ++i) u[i] = std::clamp(p.parameters[i].unit(values[i]), 0.0, 1.0);
+  return u;
+}
+
+// Parameter d's estimate from the posterior: the mode, the median and the 95 % interval. `at_edge`:
+// the interval reaches the edge of `trusted` (the box the response surface was trusted in) where that
+// edge is inside the range; `at_bound`: it reaches a bound of the range.
+ParameterEstimate estimate(const FreeParameter& q, const Posterior& post, size_t d, const Box& trusted, bool& at_edge, bool& at_bound) {
+  std::vector<std::pair<double, double>> vw;
+  vw.reserve(post.u.size());
+  for (size_t i = 0; i < post.u.size(); ++i) vw.emplace_back(post.u[i][d], post.w[i]);
+  ParameterEstimate e;
+  e.key = q.key;
+  e.best = q.value(post.mode[d]);
+  const double lo = stats::weighted_quantile(vw, 0.025), hi = stats::weighted_quantile(vw, 0.975);
+  e.median = q.value(stats::weighted_quantile(vw, 0.5));
+  e.lo95 = q.value(lo);
+  e.hi95 = q.value(hi);
+  e.interval_fraction = hi - lo;
+  e.determined = e.interval_fraction <= 0.8;
+  const double edge = 0.01 * (trusted.hi[d] - trusted.lo[d]);
+  at_edge = (lo - trusted.lo[d] < edge && trusted.lo[d] > 0) || (trusted.hi[d] - hi < edge && trusted.hi[d] < 1);
+  at_bound = lo < 0.01 || hi > 0.99;
+  return e;
+}
+
 class Campaign {
  public:
   Campaign(const CalibrationProblem& p, const TaskRunner& runner, const std::function<void(const CampaignProgress&)>& progress)
@@ -241,7 +270,7 @@ void Campaign::run_points(const std::string& stage, const std::vector<std::vecto
     pt.seeds = p_.seeds;
     if (k == 0) pt.seeds.insert(pt.seeds.end(), extra.begin(), extra.end());
     for (size_t s = 0; s < pt.seeds.size(); ++s) {
-      tasks.push_back({pt.values, pt.seeds[s], keep_curves});
+      tasks.push_back({pt.values, pt.seeds[s], keep_curves, {}});
       where.emplace_back(first + k, s);
     }
     pt.runs.resize(pt.seeds.size());
@@ -350,9 +379,7 @@ CampaignResult Campaign::run() {
     std::vector<std::vector<double>> units;
     for (const auto& v : p_.start_points) {
       if (v.size() != np_) throw InputError("calibration: a start point has " + std::to_string(v.size()) + " values, expected " + std::to_string(np_));
-      std::vector<double> u(np_);
-      for (size_t i = 0; i < np_; ++i) u[i] = std::clamp(p_.parameters[i].unit(v[i]), 0.0, 1.0);
-      units.push_back(u);
+      units.push_back(units_of(p_, v));
     }
     run_points("start", units);
   }
@@ -426,23 +453,11 @@ CampaignResult Campaign::run() {
     pt.chi2 = pt.ok ? real.chi2(Eigen::Map<const Eigen::VectorXd>(pt.mean_features.data(), nf_)) : kNaN;
   // Parameters: the mode, and the posterior's quantiles.
   for (size_t d = 0; d < np_; ++d) {
-    std::vector<std::pair<double, double>> vw;
-    for (size_t i = 0; i < post.u.size(); ++i) vw.emplace_back(post.u[i][d], post.w[i]);
-    ParameterEstimate e;
-    e.key = p_.parameters[d].key;
-    e.best = p_.parameters[d].value(post.mode[d]);
-    const double lo = stats::weighted_quantile(vw, 0.025), hi = stats::weighted_quantile(vw, 0.975);
-    e.median = p_.parameters[d].value(stats::weighted_quantile(vw, 0.5));
-    e.lo95 = p_.parameters[d].value(lo);
-    e.hi95 = p_.parameters[d].value(hi);
-    e.interval_fraction = hi - lo;
-    e.determined = e.interval_fraction <= 0.8;
-    const double edge = 0.01 * (trusted.hi[d] - trusted.lo[d]);
-    if ((lo - trusted.lo[d] < edge && trusted.lo[d] > 0) || (trusted.hi[d] - hi < edge && trusted.hi[d] < 1))
-      notices_.push_back(e.key + ": the posterior reaches the edge of the refined box; its interval may be too narrow");
-    if (lo < 0.01 || hi > 0.99)
-      notices_.push_back(e.key + ": the 95 % interval reaches a bound of the given range");
-    out.parameters.push_back(e);
+    bool at_edge = false, at_bound = false;
+    out.parameters.push_back(estimate(p_.parameters[d], post, d, trusted, at_edge, at_bound));
+    const std::string& key = out.parameters.back().key;
+    if (at_edge) notices_.push_back(key + ": the posterior reaches the edge of the refined box; its interval may be too narrow");
+    if (at_bound) notices_.push_back(key + ": the 95 % interval reaches a bound of the given range");
   }
   // Correlations (in the unit cube: linear or logarithmic per parameter).
   std::vector<double> mean(np_, 0.0);
@@ -581,14 +596,9 @@ PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const 
       trusted.lo[d] = std::clamp(p.parameters[d].unit(b[0].get<double>()), 0.0, 1.0);
       trusted.hi[d] = std::clamp(p.parameters[d].unit(b[1].get<double>()), 0.0, 1.0);
     }
-  auto units_of = [&](const std::vector<double>& v) {
-    std::vector<double> u(np);
-    for (size_t d = 0; d < np; ++d) u[d] = std::clamp(p.parameters[d].unit(v[d]), 0.0, 1.0);
-    return u;
-  };
   std::vector<size_t> use;
   for (size_t i = 0; i < r.points.size(); ++i)
-    if (r.points[i].ok && inside(units_of(r.points[i].values), trusted, 0.1)) use.push_back(i);
+    if (r.points[i].ok && inside(units_of(p, r.points[i].values), trusted, 0.1)) use.push_back(i);
   if (use.size() < stats::Surrogate::quadratic_terms(np) + 3) {  // too few inside: all points, the whole box
     use.clear();
     for (size_t i = 0; i < r.points.size(); ++i)
@@ -599,7 +609,7 @@ PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const 
   std::vector<std::vector<double>> x;
   Eigen::MatrixXd y(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(nf));
   for (size_t k = 0; k < use.size(); ++k) {
-    x.push_back(units_of(r.points[use[k]].values));
+    x.push_back(units_of(p, r.points[use[k]].values));
     for (size_t f = 0; f < nf; ++f) y(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(f)) = r.points[use[k]].mean_features[f];
   }
   stats::Surrogate s;
@@ -610,22 +620,10 @@ PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const 
   const double nu = std::max(1.0, double(r.scatter_packs - 1));
   const Posterior post = integrate(s, m, trusted, 505, nu);
   for (size_t d = 0; d < np; ++d) {
-    std::vector<std::pair<double, double>> vw;
-    for (size_t i = 0; i < post.u.size(); ++i) vw.emplace_back(post.u[i][d], post.w[i]);
-    ParameterEstimate e;
-    e.key = p.parameters[d].key;
-    e.best = p.parameters[d].value(post.mode[d]);
-    const double lo = stats::weighted_quantile(vw, 0.025), hi = stats::weighted_quantile(vw, 0.975);
-    e.median = p.parameters[d].value(stats::weighted_quantile(vw, 0.5));
-    e.lo95 = p.parameters[d].value(lo);
-    e.hi95 = p.parameters[d].value(hi);
-    e.interval_fraction = hi - lo;
-    e.determined = e.interval_fraction <= 0.8;
-    const double edge = 0.01 * (trusted.hi[d] - trusted.lo[d]);
-    if ((lo - trusted.lo[d] < edge && trusted.lo[d] > 0) || (trusted.hi[d] - hi < edge && trusted.hi[d] < 1))
-      out.notices.push_back(e.key + ": the part's posterior reaches the edge of the box the response surface is trusted in");
-    out.parameters.push_back(e);
-    out.best.push_back(e.best);
+    bool at_edge = false, at_bound = false;
+    out.parameters.push_back(estimate(p.parameters[d], post, d, trusted, at_edge, at_bound));
+    out.best.push_back(out.parameters.back().best);
+    if (at_edge) out.notices.push_back(out.parameters.back().key + ": the part's posterior reaches the edge of the box the response surface is trusted in");
   }
   return out;
 }

@@ -110,7 +110,7 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
     steps.push_back(h);
     std::vector<double> values = bp.values;
     values[j] = q.value(u + h);
-    for (auto seed : base.seeds) tasks.push_back({values, seed, false});
+    for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
   }
   std::vector<EvaluationResult> res;
   runner(tasks, res, [](size_t) {});
@@ -153,7 +153,7 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   std::vector<double> values = bp.values;
   values.push_back(c.screen_value);
   std::vector<EvaluationTask> tasks;
-  for (auto seed : base.seeds) tasks.push_back({values, seed, false});
+  for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
   std::vector<EvaluationResult> res;
   runner(tasks, res, [](size_t) {});
   const size_t n = b.recording_features.size();
@@ -255,7 +255,7 @@ HeldOut held_out_checks(const CalibrationProblem& base, const CampaignResult& ba
     try {
       c.fit = fit_part(p, r, q.fit);
       c.ok = true;
-      for (auto seed : p.seeds) tasks.push_back({c.fit.best, seed, false});
+      for (auto seed : p.seeds) tasks.push_back({c.fit.best, seed, false, {}});
     } catch (const std::exception& e) {
       c.error = e.what();
     }
@@ -304,7 +304,7 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
   std::vector<std::uint64_t> seeds = p.seeds;
   seeds.insert(seeds.end(), p.scatter_seeds.begin(), p.scatter_seeds.end());
   std::vector<EvaluationTask> tasks;
-  for (auto seed : seeds) tasks.push_back({values, seed, true});
+  for (auto seed : seeds) tasks.push_back({values, seed, true, {}});
   std::vector<EvaluationResult> res;
   runner(tasks, res, [](size_t) {});
   constexpr int kLevels = 40;
@@ -324,30 +324,14 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
       if (!r.ok) continue;
       for (const auto& c : r.curves) {
         if (c.peak_target_N != peak) continue;
-        const size_t n = c.travel_m.size();
-        auto reach = [&](double F, bool down) {
-          bool after_peak = false;
-          for (size_t i = 1; i < n; ++i) {
-            if (!down && c.unloading[i]) break;
-            if (down && !c.unloading[i]) continue;
-            if (down && !after_peak) {
-              after_peak = true;
-              if (c.force_N[i - 1] <= F) return c.travel_m[i - 1];
-            }
-            const double f0 = c.force_N[i - 1], f1 = c.force_N[i];
-            if ((!down && f0 < F && f1 >= F) || (down && f0 > F && f1 <= F)) {
-              const double t = f1 != f0 ? (F - f0) / (f1 - f0) : 1.0;
-              return c.travel_m[i - 1] + t * (c.travel_m[i] - c.travel_m[i - 1]);
-            }
-          }
-          return std::nan("");
-        };
-        const double seat = n && c.force_N.front() >= seat_F ? c.travel_m.front() : reach(seat_F, false);
+        std::vector<CurvePoint> pts;
+        for (size_t i = 0; i < c.travel_m.size(); ++i) pts.push_back({c.travel_m[i], c.force_N[i], c.unloading[i]});
+        const double seat = loading_reach(pts, seat_F);
         if (!std::isfinite(seat)) continue;
         std::vector<double> l, u;
         for (int i = 0; i < kLevels; ++i) {
-          l.push_back(reach(b.load_force_N[static_cast<size_t>(i)], false) - seat);
-          u.push_back(reach(b.unload_force_N[static_cast<size_t>(i)], true) - seat);
+          l.push_back(loading_reach(pts, b.load_force_N[static_cast<size_t>(i)]) - seat);
+          u.push_back(unloading_reach(pts, b.unload_force_N[static_cast<size_t>(i)]) - seat);
         }
         load.push_back(l);
         unload.push_back(u);
@@ -444,21 +428,17 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
       answer = d.refits.size() - 1;
     }
   }
-  say("held-out checks of the baseline (each peak load and each branch calibrated alone)");
+  // What the report shows of the baseline and the answer: the held-out checks and the seed bands.
+  say("held-out checks and seed bands of the baseline");
   d.held_out_baseline = held_out_checks(base, d.baseline, "baseline", base, d.baseline, runners("heldout_baseline", base));
-  if (answer) {
-    const auto& [c, r] = d.refits[*answer];
-    say("held-out checks of " + c.name);
-    const CalibrationProblem p = with_candidate(base, c);
-    d.held_out_answer = held_out_checks(base, d.baseline, c.name, p, r, runners("heldout_" + c.name, p));
-  }
   for (const auto& x : d.held_out_baseline.disagreements)
     d.notes.push_back("the baseline's parameters disagree between parts of the data (a sign of missing physics): " + x);
-  say("seed bands of the baseline's best fit" + std::string(answer ? " and the answer's" : ""));
   d.bands = curve_bands(base, "baseline", bbest.values, runners("band_baseline", base));
   if (answer) {
     const auto& [c, r] = d.refits[*answer];
     const CalibrationProblem p = with_candidate(base, c);
+    say("held-out checks and seed bands of " + c.name);
+    d.held_out_answer = held_out_checks(base, d.baseline, c.name, p, r, runners("heldout_" + c.name, p));
     for (auto& b : curve_bands(p, c.name, r.points[r.best_point].values, runners("band_" + c.name, p))) d.bands.push_back(b);
   }
   if (answer) {

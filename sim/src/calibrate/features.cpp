@@ -32,48 +32,49 @@ std::vector<Feature> feature_list(const FeatureSpec& spec) {
   return out;
 }
 
+double loading_reach(const std::vector<CurvePoint>& c, double F) {
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (c[i].unloading) break;
+    if (c[i].force_N >= F) {
+      if (i == 0) return c[0].travel_m;
+      const CurvePoint &a = c[i - 1], &b = c[i];
+      const double t = b.force_N > a.force_N ? (F - a.force_N) / (b.force_N - a.force_N) : 1.0;
+      return a.travel_m + std::clamp(t, 0.0, 1.0) * (b.travel_m - a.travel_m);
+    }
+  }
+  return std::nan("");
+}
+
+double unloading_reach(const std::vector<CurvePoint>& c, double F) {
+  size_t first_unload = c.size();
+  for (size_t i = 0; i < c.size() && first_unload == c.size(); ++i)
+    if (c[i].unloading) first_unload = i;
+  for (size_t i = std::max<size_t>(first_unload, 1); i < c.size(); ++i)
+    if (c[i].unloading && c[i].force_N <= F) {
+      const CurvePoint &a = c[i - 1], &b = c[i];
+      const double t = a.force_N > b.force_N ? (a.force_N - F) / (a.force_N - b.force_N) : 1.0;
+      return a.travel_m + std::clamp(t, 0.0, 1.0) * (b.travel_m - a.travel_m);
+    }
+  return std::nan("");
+}
+
 std::vector<double> curve_features(const std::vector<CurvePoint>& c, double peak_N, const FeatureSpec& spec,
                                    const std::vector<double>& passing) {
   if (c.size() < 3) throw InputError("curve features: the curve has fewer than 3 points");
-  // Where the loading branch first reaches force F, interpolated between samples (NaN if never).
-  auto loading_reach = [&](double F) {
-    for (size_t i = 0; i < c.size(); ++i) {
-      if (c[i].unloading) break;
-      if (c[i].force_N >= F) {
-        if (i == 0) return c[0].travel_m;
-        const CurvePoint &a = c[i - 1], &b = c[i];
-        const double t = b.force_N > a.force_N ? (F - a.force_N) / (b.force_N - a.force_N) : 1.0;
-        return a.travel_m + std::clamp(t, 0.0, 1.0) * (b.travel_m - a.travel_m);
-      }
-    }
-    return std::nan("");
-  };
-  const double seat = loading_reach(spec.seating_fraction * peak_N);
+  const double seat = loading_reach(c, spec.seating_fraction * peak_N);
   if (!std::isfinite(seat)) throw InputError("curve features: the loading never reaches the seating force");
   std::vector<double> out;
   for (double q : spec.load_levels) {
-    const double d = loading_reach(q * peak_N);
+    const double d = loading_reach(c, q * peak_N);
     if (!std::isfinite(d)) throw InputError("curve features: the loading never reaches " + level_text(q) + " of the peak");
     out.push_back(d - seat);
   }
   double dmax = -1e300;
-  size_t first_unload = c.size();
-  for (size_t i = 0; i < c.size(); ++i) {
-    dmax = std::max(dmax, c[i].travel_m);
-    if (c[i].unloading && first_unload == c.size()) first_unload = i;
-  }
+  for (const auto& p : c) dmax = std::max(dmax, p.travel_m);
   out.push_back(dmax - seat);
   for (size_t k = 0; k < spec.unload_levels.size(); ++k) {
     const double q = spec.unload_levels[k];
-    const double F = q * peak_N;
-    double d = std::nan("");
-    for (size_t i = std::max<size_t>(first_unload, 1); i < c.size(); ++i)
-      if (c[i].unloading && c[i].force_N <= F) {
-        const CurvePoint &a = c[i - 1], &b = c[i];
-        const double t = a.force_N > b.force_N ? (a.force_N - F) / (a.force_N - b.force_N) : 1.0;
-        d = a.travel_m + std::clamp(t, 0.0, 1.0) * (b.travel_m - a.travel_m);
-        break;
-      }
+    const double d = unloading_reach(c, q * peak_N);
     if (!std::isfinite(d))
       throw InputError("curve features: the unloading never falls to " + level_text(q) + " of the peak");
     // The recovery from the largest travel (elastic: independent of how far the pack compacted), and

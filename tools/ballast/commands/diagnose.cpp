@@ -46,18 +46,11 @@ std::vector<std::string> band_plots(const sim::Diagnosis& d, const sim::Calibrat
       rs.title = plots.empty() && pl.series.empty() ? "recording" : "";
       rs.color = "#000000";
       rs.line_width = 1.0;
-      const double F = rec.spec.seating_fraction * rec.peak_force_N;
-      double seat = rec.recording.samples.empty() ? 0.0 : rec.recording.samples.front().displacement_m;
-      for (const auto& smp : rec.recording.samples) {
-        if (smp.unloading) break;
-        if (smp.force_N >= F) {
-          seat = smp.displacement_m;
-          break;
-        }
-      }
-      const size_t every = std::max<size_t>(1, rec.recording.samples.size() / 800);
-      for (size_t i = 0; i < rec.recording.samples.size(); i += every)
-        rs.x.push_back(1e3 * (rec.recording.samples[i].displacement_m - seat)), rs.y.push_back(1e-3 * rec.recording.samples[i].force_N);
+      // From the seating point, as the bands and the features (read_calibration checked it exists).
+      const std::vector<sim::CurvePoint> c = sim::curve_points(rec.recording);
+      const double seat = sim::loading_reach(c, rec.spec.seating_fraction * rec.peak_force_N);
+      const size_t every = std::max<size_t>(1, c.size() / 800);
+      for (size_t i = 0; i < c.size(); i += every) rs.x.push_back(1e3 * (c[i].travel_m - seat)), rs.y.push_back(1e-3 * c[i].force_N);
       pl.series.push_back(std::move(rs));
     }
     int m = 0;

@@ -41,6 +41,12 @@ struct Feature {
   double level = 0.0;  // q, or the sieve in mm
 };
 
+// The travel where the loading branch first reaches force F, and where the unloading branch first
+// falls to F, interpolated between samples (NaN if it never does): the crossings every travel
+// feature is made of.
+double loading_reach(const std::vector<CurvePoint>& curve, double F);
+double unloading_reach(const std::vector<CurvePoint>& curve, double F);
+
 // The features a spec asks for, in order.
 std::vector<Feature> feature_list(const FeatureSpec& spec);
 // Their values for a curve reaching `peak_N` (m; PSD in %). Throws InputError when the curve lacks a

@@ -4,12 +4,7 @@
 # difference on the statistics the match targets, named by the match record itself
 # (provenance.match.targets_in_compare); the size statistics agree too (same grading).
 # Usage: bash bundled_match.sh <path-to-ballast> <source-dir>
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 source "$(dirname "$0")/lib/resources.sh"
 need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # `ballast compare` plots with it
 

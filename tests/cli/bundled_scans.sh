@@ -3,12 +3,7 @@
 # is kept by hand), and they are what scans/README.md says: 12 ballast-sized Voronoi rocks (sieve size
 # 22-32 mm) in the stated mixture of forms, chipped, with holes, noise, both units and their truth.
 # Usage: bash bundled_scans.sh <path-to-ballast> <source-dir>
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 BALLAST=$ballast bash "$src/scripts/make-bundled-scans.sh" "$tmp/scans" >"$tmp/make.log" 2>&1 \
   || fail "make-bundled-scans.sh: $(tail -1 "$tmp/make.log")"

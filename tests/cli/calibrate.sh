@@ -6,12 +6,7 @@
 #   - kill -9 in mid-campaign, then --resume, gives the same calibration.json numbers;
 #   - mpirun -np 2 gives the same numbers as the serial campaign;
 #   - bad recordings and configs are one line and exit 2, and nothing in DIR is lost.
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 . "$src/tests/cli/lib/expect_bad.sh"
 . "$src/tests/cli/lib/resources.sh"
 

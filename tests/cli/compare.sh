@@ -3,11 +3,7 @@
 # units, bad input; the report rendered in headless Chromium with no script errors. The screenshot
 # is kept as an artefact: <build>/test-artefacts/compare/report.png (beside <build>/bin/).
 # Usage: bash compare.sh <path-to-ballast> <source-dir>
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 source "$(dirname "$0")/lib/resources.sh"
 need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # `ballast compare` plots with it
 artefacts="$(cd "$(dirname "$ballast")/.." && pwd)/test-artefacts/compare"

@@ -1,14 +1,9 @@
 #!/usr/bin/env bash
 # docs/config.md is `ballast config-keys`' output: every key of every config, once, from the schemas
 # that read them. Regenerate it with: build/bin/ballast config-keys > docs/config.md
-set -euo pipefail
-ballast=$1
-root=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 "$ballast" config-keys > "$tmp/config.md"
-diff -u "$root/docs/config.md" "$tmp/config.md" > "$tmp/diff" || fail "docs/config.md is stale (regenerate it with ballast config-keys): $(head -20 "$tmp/diff")"
+diff -u "$src/docs/config.md" "$tmp/config.md" > "$tmp/diff" || fail "docs/config.md is stale (regenerate it with ballast config-keys): $(head -20 "$tmp/diff")"
 # Every key once per table, and every mechanism key once in the whole file.
 python3 - "$tmp/config.md" <<'EOT' || fail "a key is listed twice"
 import sys, re

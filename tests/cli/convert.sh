@@ -2,12 +2,7 @@
 # End-to-end: `ballast make-scans` then `ballast convert` in batch (a folder, a quoted glob, a bad file),
 # the outputs (.off per rock, shapes.shapes.json with provenance, convert.json, index.html), the exit
 # codes (1 if any input failed, 2 for bad usage) and the one-line error naming the bad file.
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 "$ballast" make-scans --out "$tmp/scans" --count 4 --seed 11 --triangles 6000 --faces 8:14 > "$tmp/make.txt"
 [ "$(ls "$tmp/scans"/*.truth.json | wc -l)" -eq 4 ] || fail "make-scans: expected 4 truth files"

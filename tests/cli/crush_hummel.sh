@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: `ballast crush-test` and the default `ballast hummel` run, with the character of their
 # curves asserted, mass conservation through every break, and bad input refused in one line.
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 "$ballast" crush-test --help | grep -q 'usage: ballast crush-test' || fail "crush-test --help"
 "$ballast" hummel --help | grep -q 'usage: ballast hummel' || fail "hummel --help"

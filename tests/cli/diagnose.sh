@@ -9,12 +9,7 @@
 #   - the report's figures (the recordings over the seed bands) render in headless Chromium;
 #   - mpirun -np 2 gives the control's diagnosis.json with the same numbers as the serial run;
 #   - an unknown --candidates name is one line and exit 2.
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 . "$src/tests/cli/lib/expect_bad.sh"
 . "$src/tests/cli/lib/resources.sh"
 

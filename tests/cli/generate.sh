@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: `ballast generate` writes a recorded, reproducible, graded shape set (and OFF files),
 # and every bad input is one line with a non-zero exit.
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 "$ballast" --help | grep -q 'generate' || fail "--help lists generate"
 "$ballast" generate --help | grep -q 'usage: ballast generate' || fail "generate --help"

@@ -2,11 +2,7 @@
 # End-to-end: a Hummel series over two packing seeds with the half-speed check, on a small sample
 # (60 mm high, 10 kN) so that it runs in about a minute. The series' figures are recomputed here
 # from the runs' CSV files; bad series options are refused in one line.
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 source "$(dirname "$0")/lib/resources.sh"
 # The runs write their reports with gnuplot: without it they are skipped (a failure under CI=true).

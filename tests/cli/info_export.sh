@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: `ballast info` and `ballast export` on a small shape, round trips through every format,
 # and the one-line errors with non-zero exit codes.
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 # A unit cube as OFF (vertices in metres).
 cat > "$tmp/cube.off" <<'EOT'

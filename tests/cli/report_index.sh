@@ -4,12 +4,7 @@
 # the stages' JSON files hold them, shows missing stages as "not run", flags stale ones, and refuses bad
 # input with one line. The page is rendered in headless Chromium.
 # Usage: bash report_index.sh <path-to-ballast> <source-dir>
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 source "$(dirname "$0")/lib/resources.sh"
 need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # the pipeline's `ballast compare` plots with it
 

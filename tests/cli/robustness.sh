@@ -3,12 +3,7 @@
 # it checks; every one must end in one line on stderr and the documented exit code, never a crash, a
 # hang (a FIFO, a device), an unbounded read, a lost input or a half-written output set.
 # `timeout` only turns a regression into a failure instead of a hung test; nothing here is timed.
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 source "$src/tests/cli/lib/expect_bad.sh"
 cd "$tmp"
 

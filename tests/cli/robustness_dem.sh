@@ -4,12 +4,7 @@
 # goes wrong (non-finite state, energy created or lost) stops with a checkpoint, says so in
 # summary.json and exits 1; an output set appears whole or not at all.
 # `timeout` only turns a regression into a failure instead of a hung test; nothing here is timed.
-set -euo pipefail
-ballast=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 source "$src/tests/cli/lib/expect_bad.sh"
 cd "$tmp"
 

@@ -1,11 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end: `ballast simulate` runs a scene of generated rocks settling in a box of plane walls,
 # writes its outputs, restarts bit for bit from a checkpoint, and refuses bad scenes in one line.
-set -euo pipefail
-ballast=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+. "$(dirname "$0")/lib/preamble.sh"
 
 "$ballast" simulate --help | grep -q 'usage: ballast simulate' || fail "simulate --help"
 "$ballast" generate --count 18 --grading 8/11 --seed 3 --out "$tmp/rocks" >/dev/null

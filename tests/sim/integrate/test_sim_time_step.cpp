@@ -3,6 +3,7 @@
 // every lever are many times too small).
 #include <catch2/catch.hpp>
 
+#include "ballast/sim/sim_error.h"
 #include "sim_fixtures.h"
 
 using namespace ballast;
@@ -146,4 +147,55 @@ TEST_CASE("the contact patch of two cubes face to face is their shared square, a
   CHECK(S(2, 2) == Approx(b * b / 12.0).epsilon(1e-9));
   CHECK(std::abs(S(0, 0)) < 1e-12 * b * b);
   CHECK(std::abs(S(1, 2)) < 1e-12 * b * b);
+}
+
+namespace {
+// One free 10 mm rock in space moving at `speed` along x: no contact, no gravity.
+Simulation lone_rock(double speed) {
+  World w;
+  w.materials.add(material("rock", 2e10, 2e4, 40.0));
+  const int rock = add_rock(w, cube(0.01));
+  w.bodies[rock].v = Vec3(speed, 0.0, 0.0);
+  EngineSettings s;
+  s.gravity_m_s2.setZero();
+  s.dt_s = 1e-6;
+  return Simulation(std::move(w), s);
+}
+}  // namespace
+
+TEST_CASE("a run whose energy ledger overflows stops before the step, with the state as it was", "[sim][time-step]") {
+  // 1e160 m/s is a finite speed whose kinetic energy, 1/2 m v^2 ~ 1e317 J, no double holds.
+  Simulation sim = lone_rock(1e160);
+  const Vec3 x0 = sim.world().bodies[0].x;
+  Vec3 before = x0;
+  int steps = 0;
+  bool stopped = false;
+  for (; steps < 3 && !stopped; ++steps) {
+    before = sim.world().bodies[0].x;
+    try {
+      sim.step();
+    } catch (const RunError& e) {
+      stopped = true;
+      CHECK(std::string(e.what()).find("the energy ledger is not finite") != std::string::npos);
+    }
+  }
+  REQUIRE(stopped);
+  CHECK(steps <= 2);  // the ledger is summed in the first step; the second one's check sees it
+  // The step that found it moved nothing: a checkpoint written now holds the last good state.
+  CHECK(sim.world().bodies[0].x == before);
+  CHECK(sim.world().bodies[0].x.allFinite());
+  // The same rock at 1e3 m/s runs on, its ledger finite and balanced.
+  Simulation ok = lone_rock(1e3);
+  for (int k = 0; k < 10; ++k) ok.step();
+  CHECK(std::isfinite(ok.world().energy.kinetic_J));
+  CHECK(ok.world().bodies[0].x.x() - x0.x() == Approx(1e3 * 10 * 1e-6).epsilon(1e-9));
+}
+
+TEST_CASE("a run whose state turns non-finite stops before the step, naming the body", "[sim][time-step]") {
+  Simulation sim = lone_rock(1.0);
+  sim.step();
+  sim.world().bodies[0].v.y() = std::nan("");
+  const Vec3 x = sim.world().bodies[0].x;
+  CHECK_THROWS_WITH(sim.step(), Catch::Contains("non-finite force or state on body"));
+  CHECK(sim.world().bodies[0].x == x);
 }

@@ -6,7 +6,9 @@
 # sensor-noise seeds, 15 N force noise; then `ballast diagnose` with recordings/calib.toml's calibration
 # (k_v and rock-rock friction free). The hidden base settings are recordings/truth.toml's (k_v 8e10,
 # friction 24°) except in the control "shifted" (k_v 3e11, friction 16°).
-#   bash scripts/bench-confusion.sh [OUT] [REALISATIONS] [MAGNITUDE]
+#   [PACKS=N] bash scripts/bench-confusion.sh [OUT] [REALISATIONS] [MAGNITUDE]
+# PACKS: the packs the scatter between packs is measured on (calib.toml's two seeds and PACKS - 2
+# scatter seeds; default 16). CASES: a space-separated subset of the cases (default all).
 # MAGNITUDE "a" (default) or "b" (the weaker one). One line per diagnosis goes to OUT/confusion.tsv as
 # it finishes; a rerun into OUT skips the diagnoses already there (delete a line to redo it). The
 # matrix (truth x verdict) is printed at the end. About 4 minutes per diagnosis on 2 cores.
@@ -16,9 +18,14 @@ ballast=${BALLAST:-$root/build/bin/ballast}
 out=${1:-$root/out/confusion}
 realisations=${2:-3}
 magnitude=${3:-a}
+packs=${PACKS:-16}
+case "$packs" in '' | *[!0-9]*) echo "bench-confusion.sh: PACKS must be a whole number, got '$packs'" >&2; exit 2 ;; esac
+[ "$packs" -ge 3 ] || { echo "bench-confusion.sh: PACKS must be at least 3, got $packs" >&2; exit 2; }
+scatter=$(seq -s ', ' 3 "$packs")
 case "$realisations" in '' | *[!0-9]*) echo "bench-confusion.sh: REALISATIONS must be a whole number, got '$realisations'" >&2; exit 2 ;; esac
 case "$magnitude" in a | b) ;; *) echo "bench-confusion.sh: MAGNITUDE must be a or b, got '$magnitude'" >&2; exit 2 ;; esac
 mkdir -p "$out"
+out=$(cd "$out" && pwd)  # absolute: calib.toml's pack_cache would otherwise be read relative to the case's folder
 table="$out/confusion.tsv"
 [ -f "$table" ] || printf 'case\tmagnitude\trealisation\ttruth\tverdict\tmechanism\tmisfit_before\tmisfit_after\tbest_screen\tparameter\tminutes\n' > "$table"
 
@@ -43,9 +50,13 @@ hidden() {  # case magnitude -> lines
   esac
 }
 cases="frame_compliance wall_friction weibull_strength size_effect contact_plasticity rolling_resistance control_none control_shifted"
+run_cases=${CASES:-$cases}
+for c in $run_cases; do
+  case " $cases " in *" $c "*) ;; *) echo "bench-confusion.sh: unknown case '$c' in CASES (expected some of: $cases)" >&2; exit 2 ;; esac
+done
 
 for r in $(seq 1 "$realisations"); do
-  for c in $cases; do
+  for c in $run_cases; do
     if awk -F'\t' -v c="$c" -v m="$magnitude" -v r="$r" '$1 == c && $2 == m && $3 == r { found = 1 } END { exit !found }' "$table"; then
       continue
     fi
@@ -67,7 +78,8 @@ for r in $(seq 1 "$realisations"); do
     base=$((1000 * r + 100 * index + offset))
     # recordings/calib.toml's [calibration] and [scenario] (pack_cache added: the cases share their packs),
     # then this case's recordings, then its free parameters.
-    awk -v pc="pack_cache = \"$out/packs\"" '/^\[\[recording\]\]/ { exit } /^\[calibration\]/ { print; print pc; next } { print }' \
+    awk -v pc="pack_cache = \"$out/packs\"" -v sc="scatter_seeds = [$scatter]" \
+      '/^\[\[recording\]\]/ { exit } /^\[calibration\]/ { print; print pc; next } /^scatter_seeds/ { print sc; next } { print }' \
       "$root/recordings/calib.toml" > "$dir/calib.toml"
     for k in 1 2 3 4 5 6; do
       peak=$([ $k -le 3 ] && echo 5 || echo 10)

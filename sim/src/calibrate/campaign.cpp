@@ -402,7 +402,8 @@ CampaignResult Campaign::run() {
     Eigen::MatrixXd x(static_cast<Eigen::Index>(good.size()), static_cast<Eigen::Index>(nf_));
     for (size_t k = 0; k < good.size(); ++k)
       for (size_t f = 0; f < nf_; ++f) x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(f)) = pt.runs[good[k]].features[f];
-    const stats::ShrunkCovariance c = stats::shrunk_covariance(x);
+    std::vector<int> block(recording_of_.begin(), recording_of_.end());
+    const stats::ShrunkCovariance c = stats::shrunk_covariance(x, block);
     scatter_ = c.cov;
     shrinkage_ = c.intensity;
     scatter_packs_ = c.samples;

@@ -98,34 +98,64 @@ void Surrogate::fit(const std::vector<std::vector<double>>& x, const Eigen::Matr
 
 Eigen::VectorXd Surrogate::predict(const std::vector<double>& x) const { return (basis(x) * coef_).transpose(); }
 
-ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x) {
+namespace {
+// The sample correlation matrix of the rows of x (samples x features) and each column's sd; a
+// column without spread has sd 0 and correlation 0 with every other.
+Eigen::MatrixXd correlation(const Eigen::MatrixXd& x, Eigen::VectorXd* sd_out = nullptr) {
+  const Eigen::Index n = x.rows(), m = x.cols();
+  const Eigen::MatrixXd c = x.rowwise() - x.colwise().mean();
+  Eigen::VectorXd sd(m);
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    sd[j] = std::sqrt(c.col(j).squaredNorm() / static_cast<double>(n - 1));
+    if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
+  }
+  Eigen::MatrixXd r = z.transpose() * z / static_cast<double>(n - 1);
+  r.diagonal().setOnes();
+  if (sd_out) *sd_out = sd;
+  return r;
+}
+}  // namespace
+
+ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<int>& block) {
   ShrunkCovariance out;
   const Eigen::Index n = x.rows(), m = x.cols();
+  if (!block.empty() && static_cast<Eigen::Index>(block.size()) != m)
+    throw std::invalid_argument("shrunk_covariance: expected one block per feature");
   out.samples = static_cast<int>(n);
   out.cov = Eigen::MatrixXd::Zero(m, m);
   if (n < 2) return out;
-  const Eigen::RowVectorXd mean = x.colwise().mean();
-  const Eigen::MatrixXd c = x.rowwise() - mean;
-  Eigen::VectorXd sd(m);
-  for (Eigen::Index j = 0; j < m; ++j) sd[j] = std::sqrt(c.col(j).squaredNorm() / static_cast<double>(n - 1));
-  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
-  for (Eigen::Index j = 0; j < m; ++j)
-    if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
-  // Schäfer & Strimmer (2005), target "D": the variances kept, the correlations shrunk towards zero
-  // with the intensity that minimises the expected squared error, estimated from the data.
+  Eigen::VectorXd sd;
+  const Eigen::MatrixXd r = correlation(x, &sd);
+  // The intensity that minimises the expected squared error of the shrunk correlations (Schäfer &
+  // Strimmer 2005, target "D": variances kept, correlations shrunk towards zero) is
+  //   lambda = sum Var(r_ij) / sum r_ij^2   over the pairs i < j (within a block, when blocks are given).
+  // Var(r_ij) is the jackknife's (leave one sample out): it needs no assumption on the distribution,
+  // and unlike Schäfer–Strimmer's plug-in (the variance of the products of standardised values, which
+  // stays near 1 + r^2 however well a correlation is determined) it knows that a correlation near 1
+  // between two travels of one curve is well determined by a dozen packs. With too few samples for the
+  // jackknife (n < 4) the correlations are dropped (lambda = 1).
   double num = 0, den = 0;
-  Eigen::MatrixXd r = Eigen::MatrixXd::Identity(m, m);
-  const double nn = static_cast<double>(n);
-  for (Eigen::Index i = 0; i < m; ++i)
-    for (Eigen::Index j = i + 1; j < m; ++j) {
-      const Eigen::VectorXd w = z.col(i).cwiseProduct(z.col(j));
-      const double wbar = w.mean();
-      const double rij = nn / (nn - 1.0) * wbar;
-      const double var = nn / std::pow(nn - 1.0, 3) * (w.array() - wbar).square().sum();
-      r(i, j) = r(j, i) = rij;
-      num += var;
-      den += rij * rij;
+  if (n >= 4) {
+    std::vector<Eigen::MatrixXd> jack;
+    Eigen::MatrixXd jack_mean = Eigen::MatrixXd::Zero(m, m);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::MatrixXd rest(n - 1, m);
+      for (Eigen::Index i = 0, row = 0; i < n; ++i)
+        if (i != k) rest.row(row++) = x.row(i);
+      jack.push_back(correlation(rest));
+      jack_mean += jack.back() / static_cast<double>(n);
     }
+    const double nn = static_cast<double>(n);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = i + 1; j < m; ++j) {
+        if (!block.empty() && block[static_cast<size_t>(i)] != block[static_cast<size_t>(j)]) continue;
+        double v = 0;
+        for (const auto& jr : jack) v += (jr(i, j) - jack_mean(i, j)) * (jr(i, j) - jack_mean(i, j));
+        num += (nn - 1.0) / nn * v;
+        den += r(i, j) * r(i, j);
+      }
+  }
   out.intensity = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 1.0;
   for (Eigen::Index i = 0; i < m; ++i)
     for (Eigen::Index j = 0; j < m; ++j)

@@ -76,6 +76,46 @@ TEST_CASE("correlations are shrunk hard when the data show none, and barely when
   CHECK(a.cov(2, 2) == Approx((independent.col(2).array() - independent.col(2).mean()).square().sum() / 7));
 }
 
+TEST_CASE("the travels of one curve, correlated 0.97 between packs, keep their correlation from 16 packs; "
+          "blocks keep unrelated pairs out of the intensity", "[sim][calibrate]") {
+  // A pack's travels: a common softness (heavy-tailed: one pack in a few is much softer) times each
+  // level's sensitivity, plus a little of each level's own; 16 packs, as a calibration measures them.
+  SplitMix rng(11);
+  auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
+  const int n = 16, m = 6;
+  Eigen::MatrixXd travels(n, m), with_noise(n, 2 * m);
+  for (int i = 0; i < n; ++i) {
+    const double soft = normal() * (rng.uniform() < 0.2 ? 2.5 : 1.0);
+    for (int j = 0; j < m; ++j) travels(i, j) = (1.0 + 0.3 * j) * (soft + 0.25 * normal());
+    for (int j = 0; j < m; ++j) with_noise(i, j) = travels(i, j), with_noise(i, m + j) = normal();
+  }
+  const auto c = shrunk_covariance(travels);
+  CHECK(c.intensity < 0.1);
+  CHECK(c.cov(0, 5) / std::sqrt(c.cov(0, 0) * c.cov(5, 5)) > 0.85);
+  // Unrelated features in another block leave the intensity of the travels' block as it was; counted
+  // with them (no blocks) their noisy correlations push it up.
+  std::vector<int> block(2 * m, 0);
+  for (int j = m; j < 2 * m; ++j) block[j] = 1;
+  const auto blocked = shrunk_covariance(with_noise, block), pooled = shrunk_covariance(with_noise);
+  CHECK(blocked.intensity < pooled.intensity);
+  CHECK_THROWS(shrunk_covariance(with_noise, {0, 1}));
+  // Calibrated: a pack left out and scored against the others' mean and shrunk covariance (x (1 + 1/15),
+  // the mean's own error) has chi2 near its m degrees of freedom on average: above 0.6 m, and below
+  // the 2 m that the unshrunk covariance of 15 Gaussian packs gives (Hotelling: m (N - 1) / (N - m - 2)).
+  double chi2 = 0;
+  for (int k = 0; k < n; ++k) {
+    Eigen::MatrixXd rest(n - 1, m);
+    for (int i = 0, row = 0; i < n; ++i)
+      if (i != k) rest.row(row++) = travels.row(i);
+    const Eigen::VectorXd r = (travels.row(k) - rest.colwise().mean()).transpose();
+    const Eigen::MatrixXd s = shrunk_covariance(rest).cov * (1.0 + 1.0 / (n - 1));
+    chi2 += r.dot(s.ldlt().solve(r));
+  }
+  chi2 /= n * m;
+  CHECK(chi2 > 0.6);
+  CHECK(chi2 < 2.0);
+}
+
 TEST_CASE("weighted quantiles", "[sim][calibrate]") {
   CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 1}}, 0.5) == 2);
   CHECK(weighted_quantile({{1, 1}, {2, 1}, {3, 1}, {4, 5}}, 0.5) == 4);

@@ -42,7 +42,9 @@ struct CalibrationProblem {
   std::string scenario = "hummel";
   HummelSettings settings;  // the fixed settings; the free parameters are set on a copy per run
   std::vector<std::uint64_t> seeds = {1, 2};       // packing seeds of every evaluation (common random numbers)
-  std::vector<std::uint64_t> scatter_seeds = {3, 4, 5, 6};  // extra packs run once, to measure the scatter
+  // Extra packs run once, to measure the scatter: 16 packs in all determine the correlations of a
+  // curve's travels (docs/calibrate.md, "C").
+  std::vector<std::uint64_t> scatter_seeds = {3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
   long rock_count = 150;                // rocks generated per seed (22/32 mm equant, the generator's defaults)
   std::string shapes_file;              // or these rocks (a .shapes.json), cycled to fill
   std::string pack_cache;               // where packs are kept (empty: DIR/packs); campaigns may share it

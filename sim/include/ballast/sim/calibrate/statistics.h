@@ -3,7 +3,7 @@
 //   designs     maximin Latin hypercubes and a Halton sequence in a box of the unit cube
 //   surrogate   a quadratic response surface per feature, with its leave-one-out error
 //   covariance  the scatter between packs, with its correlations shrunk towards zero by the
-//               Schäfer–Strimmer estimate of the optimal intensity (few packs, many features)
+//               optimal intensity (Schäfer–Strimmer) with the jackknife's variance of each correlation
 //   quantiles   of weighted samples
 #pragma once
 #include <Eigen/Dense>
@@ -59,7 +59,10 @@ struct ShrunkCovariance {
   int samples = 0;
 };
 // The covariance of the rows of `x` (samples x features) with the correlations shrunk towards zero.
-ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x);
+// `block` (empty, or one id per feature): the intensity is estimated from the pairs within a block
+// only, the pairs whose covariance matters most (a calibration's blocks are its recordings: features
+// of one recording share a pack, those of two recordings only the seed mean); all pairs are shrunk alike.
+ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<int>& block = {});
 
 // The value below which `q` of the weight lies (weights need not be normalised).
 double weighted_quantile(std::vector<std::pair<double, double>> value_weight, double q);

@@ -81,6 +81,18 @@ assert int(row["breaks"]) == r["breaks"], (row, r["breaks"])
 assert near(row["loading work (J)"], r["loading_work_J"]), row
 assert row["outputs"] == "peak_30kN"
 EOT
+  # report-index reads the writer's summary.json (the names hummel_output.h declares): its card shows
+  # the run's own figures.
+  mkdir -p "$tmp/idx"
+  ln -s "$tmp/h" "$tmp/idx/hummel"
+  "$ballast" report-index "$tmp/idx" > /dev/null || fail "report-index on a hummel run"
+  python3 - "$tmp/h" "$tmp/idx/index.html" <<'EOT' || fail "report-index's Hummel card"
+import json, sys
+r = json.load(open(sys.argv[1] + "/summary.json"))["series"][0]
+page = open(sys.argv[2]).read()
+want = "to 30 kN: peak force %.1f kN, %d breaks" % (1e-3 * r["peak_force_N"], r["breaks"])
+assert want in page, want
+EOT
 fi
 
 # Bad input: one line, exit 2.

@@ -61,6 +61,22 @@ EOT
 j=$tmp/control/dg/diagnosis.json
 [ "$(json "$j" 'j["verdict"]')" != mechanism ] || fail "control: a mechanism was named: $(json "$j" 'j["mechanism"]')"
 
+# report-index reads the writers' calibration.json and diagnosis.json (the names they declare): its
+# cards show the baseline's fit and the verdict.
+mkdir -p "$tmp/idx"
+ln -s "$tmp/frame/dg/baseline" "$tmp/idx/calibrate"
+ln -s "$tmp/frame/dg" "$tmp/idx/diagnose"
+"$ballast" report-index "$tmp/idx" > /dev/null || fail "report-index on a diagnosis"
+python3 - "$tmp/frame/dg" "$tmp/idx/index.html" <<'EOT' || fail "report-index's calibration and diagnosis cards"
+import json, sys
+d = json.load(open(sys.argv[1] + "/diagnosis.json"))
+c = json.load(open(sys.argv[1] + "/baseline/calibration.json"))
+page = open(sys.argv[2]).read()
+assert "verdict: mechanism (frame_compliance); misfit %.3g → %.3g" % (d["misfit_before"], d["misfit_after"]) in page
+assert "%d parameters, " % len(c["best"]) in page and "χ²/dof %.3g" % c["chi2_per_dof"] in page
+assert 'href="diagnose/report.html"' in page
+EOT
+
 # The report in headless Chromium: loaded, no script error, the seed-band figure present.
 [ "$(json "$tmp/frame/dg/diagnosis.json" 'len(j["bands"])')" = 2 ] || fail "frame: expected the bands of the baseline and the answer"
 if need_program chromium_bin chromium chromium chromium-browser; then

@@ -127,8 +127,10 @@ grep -q 'older than the output of convert' "$out/index.html" || fail "stale stat
 mkdir -p "$out/hummel"
 cat >"$out/hummel/summary.json" <<'EOT'
 {"tool": "ballast hummel", "filling": {"rocks_in_sample": 180, "rounds": 3},
- "series": [{"peak_force_target_N": 30000, "peak_force_N": 30512.0, "breaks": 7, "max_displacement_m": 0.00412},
-            {"peak_force_target_N": 60000, "peak_force_N": 60040.0, "breaks": 19, "max_displacement_m": 0.00633}]}
+ "series": [{"peak_force_target_N": 30000, "peak_force_N": 30512.0, "breaks": 7, "max_displacement_m": 0.00412,
+             "permanent_displacement_m": 0.0021, "rocks_before": 180, "rocks_after": 187, "wall_s": 14.2},
+            {"peak_force_target_N": 60000, "peak_force_N": 60040.0, "breaks": 19, "max_displacement_m": 0.00633,
+             "permanent_displacement_m": 0.0035, "rocks_before": 187, "rocks_after": 206, "wall_s": 19.9}]}
 EOT
 echo '<!DOCTYPE html><title>x</title>' >"$out/hummel/report.html"
 "$ballast" report-index "$out" >/dev/null || fail "report-index with a Hummel summary"
@@ -136,6 +138,12 @@ grep -q 'to 30 kN: peak force 30.5 kN, 7 breaks; to 60 kN: peak force 60.0 kN, 1
   || fail "Hummel figures"
 grep -q '<td>filling.rocks_in_sample</td><td>180</td>' "$out/index.html" || fail "Hummel filling figures"
 grep -q 'href="hummel/report.html"' "$out/index.html" || fail "Hummel report not linked"
+# A record without a name the writer always writes is not taken for a Hummel summary.
+cp "$out/hummel/summary.json" "$tmp/hummel_summary.json"
+sed -i 's/"rocks_after": 187, //' "$out/hummel/summary.json"
+set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
+[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "hummel/summary.json: missing 'rocks_after'" || fail "incomplete Hummel record: $rc $emsg"
+cp "$tmp/hummel_summary.json" "$out/hummel/summary.json"
 
 # Calibration and diagnosis cards: the best fit per parameter, chi2/dof, the verdict, the misfits, the
 # report linked relative to diagnose/.
@@ -161,7 +169,7 @@ grep -q 'href="diagnose/report.html"' "$out/index.html" || fail "diagnosis repor
 echo '{"best": [1, 2]}' >"$out/calibrate/calibration.json"
 set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
 [ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "calibration.json: 'best' is not an object" || fail "bad calibration: $rc $emsg"
-echo '{"verdict": "ok", "report": "/etc/passwd"}' >"$out/diagnose/diagnosis.json"
+echo '{"verdict": "none", "mechanism": null, "misfit_before": 0.5, "misfit_after": 0.5, "report": "/etc/passwd"}' >"$out/diagnose/diagnosis.json"
 rm "$out/calibrate/calibration.json"
 set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
 [ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "diagnosis.json: 'report' must be a path relative to diagnose/" || fail "bad report path: $rc $emsg"

@@ -470,10 +470,10 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
 
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
   nlohmann::json j;
-  j["verdict"] = d.verdict;
-  j["mechanism"] = d.mechanism.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.mechanism);
-  j["misfit_before"] = d.misfit_before;
-  j["misfit_after"] = d.misfit_after;
+  j[diagnosis_keys::verdict] = d.verdict;
+  j[diagnosis_keys::mechanism] = d.mechanism.empty() ? nlohmann::json(nullptr) : nlohmann::json(d.mechanism);
+  j[diagnosis_keys::misfit_before] = d.misfit_before;
+  j[diagnosis_keys::misfit_after] = d.misfit_after;
   j["misfit_after_under_baseline_noise"] = d.misfit_after_baseline_noise;
   j["misfit_note"] =
       "chi2/dof of each model at its best fit under the noise measured there (scatter between packs at that point, the "

@@ -230,7 +230,7 @@ int run(Args& args) {
   for (const auto& [c, r] : d.refits)
     output::write_calibration_outputs(dir + "/refit_" + c.name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
   nlohmann::json j = sim::to_json(d, base);
-  j["report"] = "report.html";
+  j[sim::diagnosis_keys::report] = "report.html";
   j["tool"] = std::string("ballast diagnose ") + BALLAST_VERSION;
   j["timing"] = timing;
   write_report(dir, j, band_plots(d, base));

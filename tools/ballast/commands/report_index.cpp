@@ -21,7 +21,10 @@
 #include "ballast/shape/io/input_file.h"
 #include "ballast/shape/io/json_file.h"
 #include "ballast/shape/io/output_set.h"
+#include "ballast/output/calibration_output.h"
+#include "ballast/output/hummel_output.h"
 #include "ballast/shape/report/html.h"
+#include "ballast/sim/calibrate/diagnosis.h"
 
 namespace ballast::cli {
 namespace {
@@ -606,42 +609,30 @@ void read_hummel(const fs::path& dir, Stage& st) {
   const std::string rel = "hummel/summary.json", file = (dir / rel).string();
   const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  // One result per peak force ("series": [{peak_force_target_N, peak_force_N, breaks, ...}]), or one
-  // result at the top level.
-  std::vector<const json*> results;
-  if (j->contains("series") && j->at("series").is_array()) {
-    for (const json& r : j->at("series"))
-      if (r.is_object()) results.push_back(&r);
-  } else if (j->contains("result") && j->at("result").is_object()) {
-    results.push_back(&j->at("result"));
-  } else {
-    results.push_back(&*j);
-  }
+  // One record per peak force in "series", read by the names hummel_output.h's writer uses; a record
+  // without one of them is not this command's output.
+  namespace k = output::hummel_keys;
+  const json& series = need(*j, k::series, file);
+  if (!series.is_array()) throw CliError(file + ": '" + k::series + "' is not an array of per-peak records");
   std::vector<std::vector<std::string>> rows;
   std::string headline;
-  for (const json* r : results) {
-    const auto target = any_number(*r, {"peak_force_target_N"});
-    const auto peak = any_number(*r, {"peak_force_N", "max_force_N", "peak_plate_force_N"});
-    const auto breaks = any_number(*r, {"breaks", "break_events", "breakages"});
-    const auto dmax = any_number(*r, {"max_displacement_m"});
-    const auto dperm = any_number(*r, {"permanent_displacement_m"});
-    const auto before = any_number(*r, {"rocks_before"}), after = any_number(*r, {"rocks_after"});
-    const auto wall = any_number(*r, {"wall_s"});
-    auto opt = [](const std::optional<double>& v, double f, int d) { return v ? fixed(f * *v, d) : std::string("–"); };
-    headline += std::string(headline.empty() ? "" : "; ") + (target ? "to " + sig(1e-3 * *target, 4) + " kN: " : "") +
-                (peak ? "peak force " + fixed(1e-3 * *peak, 1) + " kN" : "peak force not in summary.json") +
-                (breaks ? ", " + sig(*breaks, 6) + " breaks" : "");
-    rows.push_back({opt(target, 1e-3, 1), opt(peak, 1e-3, 1), opt(dmax, 1e3, 2), opt(dperm, 1e3, 2),
-                    breaks ? sig(*breaks, 6) : "–",
-                    (before ? sig(*before, 6) : "–") + " → " + (after ? sig(*after, 6) : "–"), opt(wall, 1, 1)});
+  for (const json& r : series) {
+    const double target = need_number(r, k::peak_target_N, file), peak = need_number(r, k::peak_N, file);
+    const double breaks = need_number(r, k::breaks, file);
+    headline += std::string(headline.empty() ? "" : "; ") + "to " + sig(1e-3 * target, 4) +
+                " kN: peak force " + fixed(1e-3 * peak, 1) + " kN, " + sig(breaks, 6) + " breaks";
+    rows.push_back({fixed(1e-3 * target, 1), fixed(1e-3 * peak, 1), fixed(1e3 * need_number(r, k::max_displacement_m, file), 2),
+                    fixed(1e3 * need_number(r, k::permanent_displacement_m, file), 2), sig(breaks, 6),
+                    sig(need_number(r, k::rocks_before, file), 6) + " → " + sig(need_number(r, k::rocks_after, file), 6),
+                    fixed(need_number(r, k::wall_s, file), 1)});
   }
+  if (rows.empty()) throw CliError(file + ": '" + k::series + "' holds no peak");
   st.headline = html_escape(headline);
   st.body = report::html_table({"peak target kN", "peak reached kN", "max displacement mm", "permanent mm", "breaks",
                                 "rocks before → after", "wall s"},
                                rows, 0, 7);
   std::vector<std::vector<std::string>> more;
-  for (const char* k : {"filling", "result"})
-    if (j->contains(k) && j->at(k).is_object()) scalar_rows(j->at(k), std::string(k) + ".", 0, more);
+  if (j->contains(k::filling) && j->at(k::filling).is_object()) scalar_rows(j->at(k::filling), std::string(k::filling) + ".", 0, more);
   scalar_rows(*j, "", 0, more);
   if (!more.empty())
     st.body += "<h3>Filling and other figures</h3>" + report::html_table({"summary.json", "value"}, more, 1, 1) +
@@ -649,10 +640,10 @@ void read_hummel(const fs::path& dir, Stage& st) {
 }
 
 // ---- calibrate, diagnose -----------------------------------------------------------------------
-// The lead's commands (issue 19): ballast calibrate writes calibrate/calibration.json, ballast diagnose
-// diagnose/diagnosis.json. Read here: calibration `best` {parameter: {value, lo95, hi95, determined}} and
-// `chi2_per_dof`; diagnosis `verdict`, `mechanism`, `misfit_before`, `misfit_after` and `report` (a path
-// relative to the diagnosis file's folder).
+// ballast calibrate writes calibrate/calibration.json, ballast diagnose diagnose/diagnosis.json; both
+// are read by the names their writers use (output::calibration_keys, sim::diagnosis_keys): calibration
+// `best` {parameter: {value, lo95, hi95, determined}} and `chi2_per_dof`; diagnosis `verdict`,
+// `mechanism`, `misfit_before`, `misfit_after` and `report` (a path relative to diagnose/).
 
 std::string number_or_text(const json& v, int digits = 4) {
   if (v.is_number()) return sig(v.get<double>(), digits);
@@ -665,25 +656,28 @@ void read_calibrate(const fs::path& dir, Stage& st) {
   const std::string rel = "calibrate/calibration.json", file = (dir / rel).string();
   const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  const json& best = need(*j, "best", file);
-  if (!best.is_object()) throw CliError(file + ": 'best' is not an object of parameters");
+  namespace k = output::calibration_keys;
+  const json& best = need(*j, k::best, file);
+  if (!best.is_object()) throw CliError(file + ": '" + k::best + "' is not an object of parameters");
   std::vector<std::vector<std::string>> rows;
   size_t determined = 0;
   for (const auto& [name, p] : best.items()) {
-    if (!p.is_object()) throw CliError(file + ": best." + name + " is not an object {value, lo95, hi95, determined}");
-    const bool det = p.value("determined", false);
+    const json& det_v = need(p, k::determined, file);
+    if (!det_v.is_boolean()) throw CliError(file + ": best." + name + "." + k::determined + " is not true or false");
+    const bool det = det_v.get<bool>();
     determined += det;
-    rows.push_back(
-        {html_escape(name), html_escape(number_or_text(need(p, "value", file))),
-         html_escape(number_or_text(p.value("lo95", json())) + " – " + number_or_text(p.value("hi95", json()))),
-         det ? "yes" : "<span class=\"missing\">no</span>"});
+    rows.push_back({html_escape(name), html_escape(number_or_text(need(p, k::value, file))),
+                    html_escape(number_or_text(need(p, k::lo95, file)) + " – " + number_or_text(need(p, k::hi95, file))),
+                    det ? "yes" : "<span class=\"missing\">no</span>"});
   }
-  const auto chi2 = any_number(*j, {"chi2_per_dof"});
+  // A campaign whose best point failed has no misfit (the writer leaves the key out).
+  const bool has_chi2 = j->contains(k::chi2_per_dof);
+  const double chi2 = has_chi2 ? need_number(*j, k::chi2_per_dof, file) : 0.0;
   st.headline = std::to_string(best.size()) + " parameters, " + std::to_string(determined) + " determined" +
-                (chi2 ? "; χ²/dof " + sig(*chi2, 3) : "");
+                (has_chi2 ? "; χ²/dof " + sig(chi2, 3) : "");
   st.body = figures_table({{"parameters fitted", std::to_string(best.size())},
                            {"determined (95 % interval inside the search range)", std::to_string(determined)},
-                           {"χ² per degree of freedom", chi2 ? sig(*chi2, 4) : "–"}});
+                           {"χ² per degree of freedom", has_chi2 ? sig(chi2, 4) : "–"}});
   if (!rows.empty())
     st.body +=
         "<h3>Best fit</h3>" + report::html_table({"parameter", "value", "95 % interval", "determined"}, rows, 1, 3);
@@ -693,21 +687,21 @@ void read_diagnose(const fs::path& dir, Stage& st) {
   const std::string rel = "diagnose/diagnosis.json", file = (dir / rel).string();
   const auto j = load_stage_object(dir, rel, st);
   if (!j) return;
-  const std::string verdict = number_or_text(need(*j, "verdict", file));
-  const std::string mechanism = j->contains("mechanism") ? number_or_text(j->at("mechanism")) : "–";
-  const auto before = any_number(*j, {"misfit_before"}), after = any_number(*j, {"misfit_after"});
-  st.headline = html_escape("verdict: " + verdict + (mechanism != "–" ? " (" + mechanism + ")" : "") +
-                            (before && after ? "; misfit " + sig(*before, 3) + " → " + sig(*after, 3) : ""));
-  st.body = figures_table(
-      {{"verdict", "<b>" + html_escape(verdict) + "</b>"},
-       {"mechanism", html_escape(mechanism)},
-       {"misfit before → after", (before ? sig(*before, 4) : "–") + " → " + (after ? sig(*after, 4) : "–")}});
-  if (j->contains("report") && j->at("report").is_string()) {
-    const std::string r = j->at("report").get<std::string>();
-    if (r.empty() || fs::path(r).is_absolute() || r.find("..") != std::string::npos)
-      throw CliError(file + ": 'report' must be a path relative to diagnose/, got '" + r + "'");
-    st.links.push_back({"diagnose/" + r, "diagnosis report"});
-  }
+  namespace k = sim::diagnosis_keys;
+  const std::string verdict = number_or_text(need(*j, k::verdict, file));
+  const json& mech = need(*j, k::mechanism, file);  // null when the verdict names none
+  const std::string mechanism = mech.is_null() ? "–" : number_or_text(mech);
+  const double before = need_number(*j, k::misfit_before, file), after = need_number(*j, k::misfit_after, file);
+  st.headline = html_escape("verdict: " + verdict + (mechanism != "–" ? " (" + mechanism + ")" : "") + "; misfit " +
+                            sig(before, 3) + " → " + sig(after, 3));
+  st.body = figures_table({{"verdict", "<b>" + html_escape(verdict) + "</b>"},
+                           {"mechanism", html_escape(mechanism)},
+                           {"misfit before → after", sig(before, 4) + " → " + sig(after, 4)}});
+  const json& rep = need(*j, k::report, file);
+  const std::string r = rep.is_string() ? rep.get<std::string>() : "";
+  if (r.empty() || fs::path(r).is_absolute() || r.find("..") != std::string::npos)
+    throw CliError(file + ": '" + k::report + "' must be a path relative to diagnose/, got " + rep.dump());
+  st.links.push_back({"diagnose/" + r, "diagnosis report"});
 }
 
 // ---- times -------------------------------------------------------------------------------------

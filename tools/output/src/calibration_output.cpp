@@ -44,11 +44,12 @@ nlohmann::json calibration_json(const sim::CalibrationProblem& p, const sim::Cam
                          {"determined", e.determined}};
     if (!e.determined) pe["note"] = "undetermined: the data leave its 95 % interval over more than 80 % of the range";
     j["parameters"].push_back(pe);
-    j["best"][e.key] = {{"value", e.best}, {"lo95", e.lo95}, {"hi95", e.hi95}, {"determined", e.determined}};
+    namespace k = calibration_keys;
+    j[k::best][e.key] = {{k::value, e.best}, {k::lo95, e.lo95}, {k::hi95, e.hi95}, {k::determined, e.determined}};
   }
   j["correlation"] = r.correlation;
   j["misfit"] = r.misfit;
-  if (r.misfit.contains("total")) j["chi2_per_dof"] = r.misfit["total"]["chi2_per_dof"];
+  if (r.misfit.contains("total")) j[calibration_keys::chi2_per_dof] = r.misfit["total"]["chi2_per_dof"];
   const auto features = p.features();
   const auto& bp = r.points[r.best_point];
   for (size_t f = 0; f < features.size(); ++f)
@@ -64,7 +65,8 @@ nlohmann::json calibration_json(const sim::CalibrationProblem& p, const sim::Cam
   j["noise"]["model"] =
       "Sigma = C per recording (its pack is another pack) + C / n_seeds (the seed mean's own error, shared by all "
       "recordings) + sensor noise + the response surface's leave-one-out error (posterior only); C = covariance "
-      "between packs measured at the scatter point on seeds and scatter_seeds, correlations shrunk (Schaefer-Strimmer)";
+      "between packs measured at the scatter point on seeds and scatter_seeds, correlations shrunk towards zero "
+      "(optimal intensity, Schaefer-Strimmer, with the jackknife's variance of each correlation; pairs within a recording)";
   j["posterior"] = r.posterior;
   j["posterior"].erase("draws");
   j["notices"] = r.notices;

@@ -52,22 +52,23 @@ void HummelRecorder::moment(const sim::Simulation& sim, const std::string& what)
 
 nlohmann::json hummel_peak_json(const sim::HummelPeakResult& p) {
   const sim::LoadTestResult& t = p.test;
-  return {{"peak_force_target_N", p.peak_target_N},
-          {"peak_force_N", t.peak_force_N},
-          {"max_displacement_m", t.max_plate_m},
-          {"permanent_displacement_m", t.final_plate_m},
+  namespace k = hummel_keys;
+  return {{k::peak_target_N, p.peak_target_N},
+          {k::peak_N, t.peak_force_N},
+          {k::max_displacement_m, t.max_plate_m},
+          {k::permanent_displacement_m, t.final_plate_m},
           {"max_crosshead_displacement_m", t.max_crosshead_m},
           {"permanent_crosshead_displacement_m", t.final_crosshead_m},
-          {"breaks", t.breaks.size()},
-          {"rocks_before", p.rocks_before},
-          {"rocks_after", p.rocks_after},
+          {k::breaks, t.breaks.size()},
+          {k::rocks_before, p.rocks_before},
+          {k::rocks_after, p.rocks_after},
           {"mass_before_kg", p.mass_before_kg},
           {"mass_after_kg", p.mass_after_kg},
           {"loading_work_J", t.loading_work_J},
           {"unloading_work_J", t.unloading_work_J},
           {"steps", t.steps},
           {"dt_s", t.dt_s},
-          {"wall_s", t.wall_s},
+          {k::wall_s, t.wall_s},
           {"notices", t.notices},
           {"stopped_early", t.stopped}};
 }
@@ -86,10 +87,10 @@ nlohmann::json write_hummel_outputs(const std::string& dir, const sim::HummelSet
     const nlohmann::json full = {{"tool", "ballast hummel"},
                                  {"tool_version", BALLAST_VERSION},
                                  {"settings", settings},
-                                 {"filling", filling},
+                                 {hummel_keys::filling, filling},
                                  {"conventions", {{"displacement", "plate (and crosshead) travel downwards from the plate's start, 1 mm above the highest rock, m"},
                                                   {"force", "on the plate, compression positive, N"}}},
-                                 {"result", r}};
+                                 {hummel_keys::result, r}};
     io::write_file_atomically(sub + "/summary.json", [&](std::ostream& os) { os << full.dump(2) << '\n'; });
     r["directory"] = peak_dir_name(p.peak_target_N);
     series.push_back(r);
@@ -189,7 +190,7 @@ nlohmann::json write_hummel_outputs(const std::string& dir, const sim::HummelSet
   const std::string page = report::html_page("Hummel test", body.str());
   io::write_file_atomically(dir + "/report.html", [&](std::ostream& os) { os << page; });
   nlohmann::json out = {{"tool", "ballast hummel"}, {"tool_version", BALLAST_VERSION}, {"settings", settings},
-                        {"filling", filling}, {"series", series}};
+                        {hummel_keys::filling, filling}, {hummel_keys::series, series}};
   io::write_file_atomically(dir + "/summary.json", [&](std::ostream& os) { os << out.dump(2) << '\n'; });
   return out;
 }

@@ -150,6 +150,16 @@ using RunnerFactory = std::function<TaskRunner(const std::string& label, const C
 Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log = {});
 
+// The names in diagnosis.json that other commands read (report-index); "report" (the report's path,
+// relative to diagnosis.json's folder) is the command line's.
+namespace diagnosis_keys {
+inline constexpr const char* verdict = "verdict";
+inline constexpr const char* mechanism = "mechanism";
+inline constexpr const char* misfit_before = "misfit_before";
+inline constexpr const char* misfit_after = "misfit_after";
+inline constexpr const char* report = "report";
+}  // namespace diagnosis_keys
+
 nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base);
 
 }  // namespace ballast::sim

@@ -14,6 +14,17 @@
 
 namespace ballast::output {
 
+// The names in calibration.json that other commands read (report-index): "best" maps each free
+// parameter to {value, lo95, hi95, determined}; "chi2_per_dof" is the misfit at the best fit.
+namespace calibration_keys {
+inline constexpr const char* best = "best";
+inline constexpr const char* value = "value";
+inline constexpr const char* lo95 = "lo95";
+inline constexpr const char* hi95 = "hi95";
+inline constexpr const char* determined = "determined";
+inline constexpr const char* chi2_per_dof = "chi2_per_dof";
+}  // namespace calibration_keys
+
 // The calibration.json document (also what the tests compare between serial, MPI and resumed runs:
 // everything but its "timing" member is a function of the inputs).
 nlohmann::json calibration_json(const sim::CalibrationProblem& p, const sim::CampaignResult& r, const std::string& version);

@@ -36,6 +36,23 @@ class HummelRecorder final : public sim::RunObserver {
   std::unique_ptr<VtkFrames> vtk_;
 };
 
+// The names in summary.json that other commands read (report-index): written and read through these,
+// so the writer and its readers cannot drift apart. DIR/summary.json holds "series" (one record per
+// peak); DIR/peak_<F>kN/summary.json holds one record as "result".
+namespace hummel_keys {
+inline constexpr const char* series = "series";
+inline constexpr const char* result = "result";
+inline constexpr const char* filling = "filling";
+inline constexpr const char* peak_target_N = "peak_force_target_N";
+inline constexpr const char* peak_N = "peak_force_N";
+inline constexpr const char* max_displacement_m = "max_displacement_m";
+inline constexpr const char* permanent_displacement_m = "permanent_displacement_m";
+inline constexpr const char* breaks = "breaks";
+inline constexpr const char* rocks_before = "rocks_before";
+inline constexpr const char* rocks_after = "rocks_after";
+inline constexpr const char* wall_s = "wall_s";
+}  // namespace hummel_keys
+
 // The figures of one loading, as summary.json's "result".
 nlohmann::json hummel_peak_json(const sim::HummelPeakResult& r);
 

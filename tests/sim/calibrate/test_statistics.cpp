@@ -76,8 +76,8 @@ TEST_CASE("correlations are shrunk hard when the data show none, and barely when
   CHECK(a.cov(2, 2) == Approx((independent.col(2).array() - independent.col(2).mean()).square().sum() / 7));
 }
 
-TEST_CASE("the travels of one curve, correlated 0.97 between packs, keep their correlation from 16 packs; "
-          "blocks keep unrelated pairs out of the intensity", "[sim][calibrate]") {
+TEST_CASE("the travels of one curve, correlated 0.97 between packs, keep their correlation from 16 packs, "
+          "and blocks keep unrelated pairs out of the intensity", "[sim][calibrate]") {
   // A pack's travels: a common softness (heavy-tailed: one pack in a few is much softer) times each
   // level's sensitivity, plus a little of each level's own; 16 packs, as a calibration measures them.
   SplitMix rng(11);

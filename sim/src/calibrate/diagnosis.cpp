@@ -422,7 +422,14 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     score.drop = chi_base - score.chi2;
     d.refit_scores.push_back(score);
     const double drop = score.drop;
-    if (drop > s.significance_drop && drop > best_drop) {
+    // A mechanism whose parameter the data leave undetermined (its 95 % interval over most of its
+    // range) is not named, however much it lowers chi2: the fit does not say how strong it is, and a
+    // parameter free over its whole range can soak up noise.
+    const bool determined = !r.parameters.empty() && r.parameters.back().determined;
+    if (drop > s.significance_drop && !determined)
+      d.notes.push_back(c.name + " lowers chi2 by " + std::to_string(drop).substr(0, 5) + " but leaves " + c.parameter.key +
+                        " undetermined (95 % interval over most of its range): not named");
+    if (drop > s.significance_drop && determined && drop > best_drop) {
       best_drop = drop;
       d.mechanism = c.name;
       answer = d.refits.size() - 1;
@@ -509,7 +516,8 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "the baseline misses significantly), at most --refits, best first, each starting at the baseline's best fit with the "
       "mechanism off; a refit whose chi2 (under the baseline's noise, at the better of its best fit and its start) is "
       "lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
-      "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism; otherwise "
+      "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism if the "
+      "data determine its parameter (95 % interval inside 80 % of its range); otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   auto held_json = [](const HeldOut& h) {
     nlohmann::json e = {{"model", h.model},

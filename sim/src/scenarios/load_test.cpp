@@ -106,6 +106,10 @@ bool LoadTest::iterate() {
   if (!ctl_.update(P, d, f, w.time_s, w.dt_s, stiffness_)) {
     r_.final_plate_m = d;
     r_.final_crosshead_m = ctl_.crosshead_m(d, f);
+    // The end is always a sample: between two regular samples a steep unloading branch can fall from
+    // several % of the peak to zero, and a curve that stops above its last force level has no
+    // unloading features.
+    record({w.time_s, d, ctl_.crosshead_m(d, f), f, ctl_.phase(), static_cast<int>(n_events())});
     return finish(false);
   }
   if (ctl_.phase() == Phase::load && P.x.z() < o_.min_plate_z_m) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -133,10 +134,32 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   // Var(r_ij) is the jackknife's (leave one sample out): it needs no assumption on the distribution,
   // and unlike Schäfer–Strimmer's plug-in (the variance of the products of standardised values, which
   // stays near 1 + r^2 however well a correlation is determined) it knows that a correlation near 1
-  // between two travels of one curve is well determined by a dozen packs. With too few samples for the
-  // jackknife (n < 4) the correlations are dropped (lambda = 1).
+  // between two travels of one curve is well determined by a dozen packs.
+  //
+  // With no more samples than the features of a block, the sample covariance is singular within it and
+  // the inverse that a misfit takes depends on the shrinkage alone; there the jackknife's small
+  // variances would leave directions no sample spans nearly without noise, and Schäfer–Strimmer's
+  // plug-in (larger, hence safer) is used instead.
+  std::map<int, Eigen::Index> block_size;
+  for (Eigen::Index j = 0; j < m; ++j) ++block_size[block.empty() ? 0 : block[static_cast<size_t>(j)]];
+  Eigen::Index widest = 0;
+  for (const auto& [b, k] : block_size) widest = std::max(widest, k);
+  out.jackknife = n >= 4 && widest < n;
   double num = 0, den = 0;
-  if (n >= 4) {
+  if (!out.jackknife) {
+    Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
+    const Eigen::MatrixXd c = x.rowwise() - x.colwise().mean();
+    for (Eigen::Index j = 0; j < m; ++j)
+      if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
+    const double nn = static_cast<double>(n);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (Eigen::Index j = i + 1; j < m; ++j) {
+        if (!block.empty() && block[static_cast<size_t>(i)] != block[static_cast<size_t>(j)]) continue;
+        const Eigen::VectorXd w = z.col(i).cwiseProduct(z.col(j));
+        num += nn / std::pow(nn - 1.0, 3) * (w.array() - w.mean()).square().sum();
+        den += r(i, j) * r(i, j);
+      }
+  } else {
     std::vector<Eigen::MatrixXd> jack;
     Eigen::MatrixXd jack_mean = Eigen::MatrixXd::Zero(m, m);
     for (Eigen::Index k = 0; k < n; ++k) {

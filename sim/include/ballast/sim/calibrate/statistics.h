@@ -57,6 +57,7 @@ struct ShrunkCovariance {
   Eigen::MatrixXd cov;
   double intensity = 0.0;  // 0: the sample covariance; 1: its diagonal
   int samples = 0;
+  bool jackknife = false;  // the intensity from the jackknife (more samples than features per block)
 };
 // The covariance of the rows of `x` (samples x features) with the correlations shrunk towards zero.
 // `block` (empty, or one id per feature): the intensity is estimated from the pairs within a block

@@ -2,7 +2,7 @@
 # The diagnosis's confusion matrix on the real simulator (docs/diagnose.md, "Proof"): for each hidden
 # mechanism of the catalogue and for two negative controls, R realisations of six recordings on the
 # small device (60 mm sample, 60 rocks; three samples to 5 kN and three to 10 kN, as a lab tests two peak
-# loads of one material), each realisation on its own packing seeds (never the calibration's 1-6) and
+# loads of one material), each realisation on its own packing seeds (never the calibration's 1..PACKS) and
 # sensor-noise seeds, 15 N force noise; then `ballast diagnose` with recordings/calib.toml's calibration
 # (k_v and rock-rock friction free). The hidden base settings are recordings/truth.toml's (k_v 8e10,
 # friction 24°) except in the control "shifted" (k_v 3e11, friction 16°).
@@ -11,7 +11,7 @@
 # scatter seeds; default 16). CASES: a space-separated subset of the cases (default all).
 # MAGNITUDE "a" (default) or "b" (the weaker one). One line per diagnosis goes to OUT/confusion.tsv as
 # it finishes; a rerun into OUT skips the diagnoses already there (delete a line to redo it). The
-# matrix (truth x verdict) is printed at the end. About 4 minutes per diagnosis on 2 cores.
+# matrix (truth x verdict) is printed at the end. About 3-6 minutes per diagnosis on 2 cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ballast=${BALLAST:-$root/build/bin/ballast}
@@ -20,7 +20,7 @@ realisations=${2:-3}
 magnitude=${3:-a}
 packs=${PACKS:-16}
 case "$packs" in '' | *[!0-9]*) echo "bench-confusion.sh: PACKS must be a whole number, got '$packs'" >&2; exit 2 ;; esac
-[ "$packs" -ge 3 ] || { echo "bench-confusion.sh: PACKS must be at least 3, got $packs" >&2; exit 2; }
+[ "$packs" -ge 3 ] && [ "$packs" -lt 1000 ] || { echo "bench-confusion.sh: PACKS must be from 3 to 999 (the recordings use seeds from 1000), got $packs" >&2; exit 2; }
 scatter=$(seq -s ', ' 3 "$packs")
 case "$realisations" in '' | *[!0-9]*) echo "bench-confusion.sh: REALISATIONS must be a whole number, got '$realisations'" >&2; exit 2 ;; esac
 case "$magnitude" in a | b) ;; *) echo "bench-confusion.sh: MAGNITUDE must be a or b, got '$magnitude'" >&2; exit 2 ;; esac

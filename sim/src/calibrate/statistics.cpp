@@ -100,20 +100,24 @@ void Surrogate::fit(const std::vector<std::vector<double>>& x, const Eigen::Matr
 Eigen::VectorXd Surrogate::predict(const std::vector<double>& x) const { return (basis(x) * coef_).transpose(); }
 
 namespace {
-// The sample correlation matrix of the rows of x (samples x features) and each column's sd; a
-// column without spread has sd 0 and correlation 0 with every other.
-Eigen::MatrixXd correlation(const Eigen::MatrixXd& x, Eigen::VectorXd* sd_out = nullptr) {
+// The rows of x (samples x features) centred and scaled to unit sd per column (a column without
+// spread stays zero), and each column's sd.
+Eigen::MatrixXd standardised(const Eigen::MatrixXd& x, Eigen::VectorXd& sd) {
   const Eigen::Index n = x.rows(), m = x.cols();
   const Eigen::MatrixXd c = x.rowwise() - x.colwise().mean();
-  Eigen::VectorXd sd(m);
+  sd.resize(m);
   Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
   for (Eigen::Index j = 0; j < m; ++j) {
     sd[j] = std::sqrt(c.col(j).squaredNorm() / static_cast<double>(n - 1));
     if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
   }
-  Eigen::MatrixXd r = z.transpose() * z / static_cast<double>(n - 1);
+  return z;
+}
+
+// The sample correlation matrix of standardised rows z (0 between a column without spread and any other).
+Eigen::MatrixXd correlation(const Eigen::MatrixXd& z) {
+  Eigen::MatrixXd r = z.transpose() * z / static_cast<double>(z.rows() - 1);
   r.diagonal().setOnes();
-  if (sd_out) *sd_out = sd;
   return r;
 }
 }  // namespace
@@ -127,7 +131,8 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   out.cov = Eigen::MatrixXd::Zero(m, m);
   if (n < 2) return out;
   Eigen::VectorXd sd;
-  const Eigen::MatrixXd r = correlation(x, &sd);
+  const Eigen::MatrixXd z = standardised(x, sd);
+  const Eigen::MatrixXd r = correlation(z);
   // The intensity that minimises the expected squared error of the shrunk correlations (Schäfer &
   // Strimmer 2005, target "D": variances kept, correlations shrunk towards zero) is
   //   lambda = sum Var(r_ij) / sum r_ij^2   over the pairs i < j (within a block, when blocks are given).
@@ -145,40 +150,34 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   Eigen::Index widest = 0;
   for (const auto& [b, k] : block_size) widest = std::max(widest, k);
   out.jackknife = n >= 4 && widest < n;
-  double num = 0, den = 0;
-  if (!out.jackknife) {
-    Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n, m);
-    const Eigen::MatrixXd c = x.rowwise() - x.colwise().mean();
-    for (Eigen::Index j = 0; j < m; ++j)
-      if (sd[j] > 0) z.col(j) = c.col(j) / sd[j];
-    const double nn = static_cast<double>(n);
-    for (Eigen::Index i = 0; i < m; ++i)
-      for (Eigen::Index j = i + 1; j < m; ++j) {
-        if (!block.empty() && block[static_cast<size_t>(i)] != block[static_cast<size_t>(j)]) continue;
-        const Eigen::VectorXd w = z.col(i).cwiseProduct(z.col(j));
-        num += nn / std::pow(nn - 1.0, 3) * (w.array() - w.mean()).square().sum();
-        den += r(i, j) * r(i, j);
-      }
-  } else {
-    std::vector<Eigen::MatrixXd> jack;
-    Eigen::MatrixXd jack_mean = Eigen::MatrixXd::Zero(m, m);
+  const double nn = static_cast<double>(n);
+  // The jackknife's sums over the leave-one-out correlation matrices (their sum and sum of squares).
+  Eigen::MatrixXd jack_sum, jack_sq;
+  if (out.jackknife) {
+    jack_sum = jack_sq = Eigen::MatrixXd::Zero(m, m);
+    Eigen::VectorXd unused;
     for (Eigen::Index k = 0; k < n; ++k) {
       Eigen::MatrixXd rest(n - 1, m);
       for (Eigen::Index i = 0, row = 0; i < n; ++i)
         if (i != k) rest.row(row++) = x.row(i);
-      jack.push_back(correlation(rest));
-      jack_mean += jack.back() / static_cast<double>(n);
+      const Eigen::MatrixXd rk = correlation(standardised(rest, unused));
+      jack_sum += rk;
+      jack_sq += rk.cwiseProduct(rk);
     }
-    const double nn = static_cast<double>(n);
-    for (Eigen::Index i = 0; i < m; ++i)
-      for (Eigen::Index j = i + 1; j < m; ++j) {
-        if (!block.empty() && block[static_cast<size_t>(i)] != block[static_cast<size_t>(j)]) continue;
-        double v = 0;
-        for (const auto& jr : jack) v += (jr(i, j) - jack_mean(i, j)) * (jr(i, j) - jack_mean(i, j));
-        num += (nn - 1.0) / nn * v;
-        den += r(i, j) * r(i, j);
-      }
   }
+  auto variance = [&](Eigen::Index i, Eigen::Index j) {
+    if (out.jackknife)  // (n - 1) / n sum_k (r_k - mean)^2
+      return (nn - 1.0) / nn * std::max(0.0, jack_sq(i, j) - jack_sum(i, j) * jack_sum(i, j) / nn);
+    const Eigen::VectorXd w = z.col(i).cwiseProduct(z.col(j));
+    return nn / std::pow(nn - 1.0, 3) * (w.array() - w.mean()).square().sum();
+  };
+  double num = 0, den = 0;
+  for (Eigen::Index i = 0; i < m; ++i)
+    for (Eigen::Index j = i + 1; j < m; ++j) {
+      if (!block.empty() && block[static_cast<size_t>(i)] != block[static_cast<size_t>(j)]) continue;
+      num += variance(i, j);
+      den += r(i, j) * r(i, j);
+    }
   out.intensity = den > 0 ? std::clamp(num / den, 0.0, 1.0) : 1.0;
   for (Eigen::Index i = 0; i < m; ++i)
     for (Eigen::Index j = 0; j < m; ++j)

@@ -90,6 +90,7 @@ TEST_CASE("the travels of one curve, correlated 0.97 between packs, keep their c
     for (int j = 0; j < m; ++j) with_noise(i, j) = travels(i, j), with_noise(i, m + j) = normal();
   }
   const auto c = shrunk_covariance(travels);
+  CHECK(c.jackknife);
   CHECK(c.intensity < 0.1);
   CHECK(c.cov(0, 5) / std::sqrt(c.cov(0, 0) * c.cov(5, 5)) > 0.85);
   // Unrelated features in another block leave the intensity of the travels' block as it was; counted
@@ -114,6 +115,27 @@ TEST_CASE("the travels of one curve, correlated 0.97 between packs, keep their c
   chi2 /= n * m;
   CHECK(chi2 > 0.6);
   CHECK(chi2 < 2.0);
+}
+
+TEST_CASE("with no more packs than features per block the plug-in intensity is kept, larger than the jackknife's",
+          "[sim][calibrate]") {
+  // The same kind of travels, 8 levels: on 6 packs the block is as wide as the packs are many (the
+  // sample covariance is singular within it), on 16 it is not.
+  SplitMix rng(12);
+  auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
+  Eigen::MatrixXd travels(16, 8);
+  for (int i = 0; i < 16; ++i) {
+    const double soft = normal();
+    for (int j = 0; j < 8; ++j) travels(i, j) = (1.0 + 0.3 * j) * (soft + 0.25 * normal());
+  }
+  const auto few = shrunk_covariance(travels.topRows(6)), many = shrunk_covariance(travels);
+  CHECK_FALSE(few.jackknife);
+  CHECK(many.jackknife);
+  // The plug-in does not see that these correlations are well determined: it shrinks more.
+  CHECK(many.intensity < few.intensity);
+  // Either way the result is a covariance: positive definite, the variances unshrunk.
+  CHECK(few.cov.llt().info() == Eigen::Success);
+  CHECK(few.cov(3, 3) == Approx((travels.col(3).head(6).array() - travels.col(3).head(6).mean()).square().sum() / 5));
 }
 
 TEST_CASE("weighted quantiles", "[sim][calibrate]") {

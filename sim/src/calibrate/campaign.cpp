@@ -1,6 +1,7 @@
 #include "ballast/sim/calibrate/campaign.h"
 
 #include <algorithm>
+#include <sstream>
 #include <boost/math/special_functions/gamma.hpp>
 #include <chrono>
 #include <cmath>
@@ -407,11 +408,14 @@ CampaignResult Campaign::run() {
     scatter_ = c.cov;
     shrinkage_ = c.intensity;
     scatter_packs_ = c.samples;
-    if (c.intensity > 0.5)
-      notices_.push_back("the scatter between packs was measured on " + std::to_string(c.samples) +
-                         " packs, too few to determine its correlations (shrunk by " + std::to_string(c.intensity).substr(0, 4) +
-                         " towards none): the misfit of the curve's shape is judged conservatively; 16 packs (14 scatter_seeds) "
-                         "determine them");
+    if (c.intensity > 0.5) {
+      std::ostringstream m;
+      m.precision(2);
+      m << "the scatter between packs was measured on " << c.samples << " packs, too few to determine its correlations (shrunk by "
+        << c.intensity << " towards none): the misfit of the curve's shape is judged conservatively; 16 packs (14 "
+        << "scatter_seeds) determine them";
+      notices_.push_back(m.str());
+    }
   }
   s = fit(nullptr);
   const double nu = std::max(1.0, double(scatter_packs_ - 1));

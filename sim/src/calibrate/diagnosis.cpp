@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <boost/math/special_functions/gamma.hpp>
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -426,9 +427,13 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     // range) is not named, however much it lowers chi2: the fit does not say how strong it is, and a
     // parameter free over its whole range can soak up noise.
     const bool determined = !r.parameters.empty() && r.parameters.back().determined;
-    if (drop > s.significance_drop && !determined)
-      d.notes.push_back(c.name + " lowers chi2 by " + std::to_string(drop).substr(0, 5) + " but leaves " + c.parameter.key +
-                        " undetermined (95 % interval over most of its range): not named");
+    if (drop > s.significance_drop && !determined) {
+      std::ostringstream m;
+      m.precision(3);
+      m << c.name << " lowers chi2 by " << drop << " but leaves " << c.parameter.key
+        << " undetermined (95 % interval over most of its range): not named";
+      d.notes.push_back(m.str());
+    }
     if (drop > s.significance_drop && determined && drop > best_drop) {
       best_drop = drop;
       d.mechanism = c.name;

@@ -143,8 +143,9 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   //
   // With no more samples than the features of a block, the sample covariance is singular within it and
   // the inverse that a misfit takes depends on the shrinkage alone; there the jackknife's small
-  // variances would leave directions no sample spans nearly without noise, and Schäfer–Strimmer's
-  // plug-in (larger, hence safer) is used instead.
+  // variances (small by chance, with few samples) would leave directions no sample spans nearly
+  // without noise; Schäfer–Strimmer's plug-in, whose variance of a correlation does not fall with its
+  // strength, cannot come out near zero that way and is used instead.
   std::map<int, Eigen::Index> block_size;
   for (Eigen::Index j = 0; j < m; ++j) ++block_size[block.empty() ? 0 : block[static_cast<size_t>(j)]];
   Eigen::Index widest = 0;

@@ -80,11 +80,12 @@ sim::HummelRun fill_and_load(const Source& src, sim::HummelSettings s, std::uint
   output::HummelRecorder recorder(dir, s.peak_forces_N, vtk);
   run.result = sim::run_hummel(pack, s, {&recorder});
   const nlohmann::json summary = output::write_hummel_outputs(dir, s, fill, run.result, &recorder);
-  for (const auto& r : summary["series"])
+  namespace k = output::hummel_keys;
+  for (const auto& r : summary[k::series])
     std::printf("%speak %.1f kN: reached %.1f kN, max displacement %.2f mm, permanent %.2f mm, %d breaks (%.1f s)\n",
-                in_series ? "  " : "", 1e-3 * r["peak_force_target_N"].get<double>(), 1e-3 * r["peak_force_N"].get<double>(),
-                1e3 * r["max_displacement_m"].get<double>(), 1e3 * r["permanent_displacement_m"].get<double>(),
-                r["breaks"].get<int>(), r["wall_s"].get<double>());
+                in_series ? "  " : "", 1e-3 * r[k::peak_target_N].get<double>(), 1e-3 * r[k::peak_N].get<double>(),
+                1e3 * r[k::max_displacement_m].get<double>(), 1e3 * r[k::permanent_displacement_m].get<double>(),
+                r[k::breaks].get<int>(), r[k::wall_s].get<double>());
   std::fflush(stdout);
   if (pack_out) *pack_out = std::move(pack);
   return run;

@@ -168,10 +168,11 @@ nlohmann::json write_hummel_outputs(const std::string& dir, const sim::HummelSet
       o << v;
       return o.str();
     };
-    table.push_back({num(1e-3 * r["peak_force_target_N"].get<double>(), 4), num(1e-3 * r["peak_force_N"].get<double>(), 4),
-                     num(1e3 * r["max_displacement_m"].get<double>(), 4), num(1e3 * r["permanent_displacement_m"].get<double>(), 4),
-                     std::to_string(r["breaks"].get<int>()), num(r["loading_work_J"].get<double>(), 4),
-                     num(r["wall_s"].get<double>(), 3),
+    namespace k = hummel_keys;
+    table.push_back({num(1e-3 * r[k::peak_target_N].get<double>(), 4), num(1e-3 * r[k::peak_N].get<double>(), 4),
+                     num(1e3 * r[k::max_displacement_m].get<double>(), 4), num(1e3 * r[k::permanent_displacement_m].get<double>(), 4),
+                     std::to_string(r[k::breaks].get<int>()), num(r["loading_work_J"].get<double>(), 4),
+                     num(r[k::wall_s].get<double>(), 3),
                      "<a href=\"" + r["directory"].get<std::string>() + "/summary.json\">" + r["directory"].get<std::string>() + "</a>"});
   }
   body << report::html_table({"peak target (kN)", "peak reached (kN)", "max displacement (mm)", "permanent (mm)", "breaks",

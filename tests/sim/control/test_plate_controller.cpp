@@ -62,6 +62,9 @@ TEST_CASE("load to a force, unload to zero: the elastic curve F = k_v A delta / 
   CHECK(checked > 20);
   CHECK(r.curve.back().phase == Phase::unload);
   CHECK(r.final_plate_m < 0.1 * r.max_plate_m);  // elastic: back to (nearly) where it touched
+  // The curve ends at the run's end (a sample every 5 steps, and the last state always): force back to zero.
+  CHECK(r.curve.back().plate_m == r.final_plate_m);
+  CHECK(r.curve.back().force_N <= 0.0);
 }
 
 TEST_CASE("hold at a force: the servo keeps it, then unloads", "[sim][control]") {

@@ -42,7 +42,7 @@ inline Vec3 wall_force(const World& w) {
 inline Vec3 momentum(const World& w) {
   Vec3 p = Vec3::Zero();
   for (const auto& b : w.bodies)
-    if (b.dynamic()) p += b.mass_kg * b.v;
+    if (b.dynamic()) p += b.inertial_mass_kg() * b.v;
   return p;
 }
 
@@ -144,7 +144,7 @@ inline std::vector<double> ledger_of(const World& w) {
   const EnergyLedger& e = w.energy;
   return {e.kinetic_J,  e.potential_J,     e.normal_elastic_J, e.shear_elastic_J, e.damping_J,
           e.friction_J, e.driven_work_J,   e.removed_J,        e.plastic_J,       e.rolling_elastic_J,
-          e.placed_J,   e.initial_total_J, e.potential_max_J};
+          e.placed_J,   e.initial_total_J, e.potential_max_J, e.inertia_scaling_J};
 }
 
 }  // namespace ballast::sim::test

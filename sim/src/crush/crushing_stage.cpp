@@ -81,13 +81,14 @@ class Crushing final : public Stage {
     // The parent's angular velocity consistent with its angular momentum and present orientation
     // (leap-frog keeps L and ω half a step apart), so that the pieces' total L is the parent's.
     const Mat3 Rp = parent.rotation();
-    const Vec3 omega = Rp * (Rp.transpose() * parent.L).cwiseQuotient(parent.inertia_kg_m2);
+    const Vec3 omega = Rp * (Rp.transpose() * parent.L).cwiseQuotient(parent.inertial_moments_kg_m2());
     for (size_t k = 0; k < pieces.size(); ++k) {
       Body f = make_body(pieces[k], parent.material, BodyKind::dynamic, density);
       f.v = parent.v + omega.cross(f.x - parent.x);
       f.w = omega;
+      f.inertia_scale = parent.inertia_scale;  // pieces keep the parent's scaling: momentum is kept
       const Mat3 R = f.rotation();
-      f.L = R * f.inertia_kg_m2.cwiseProduct(R.transpose() * f.w);
+      f.L = R * f.inertial_moments_kg_m2().cwiseProduct(R.transpose() * f.w);
       f.parent = parent.id;
       f.generation = parent.generation + 1;
       f.force = f.mass_kg * g;

@@ -37,6 +37,8 @@ Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(
   if (!(settings_.dt_grow_margin >= 1.0))
     throw InputError("dt_grow_margin: expected a factor of at least 1 (how far the safe step must exceed the step to grow)");
   if (!settings_.gravity_m_s2.allFinite()) throw InputError("gravity: expected three finite numbers in m/s^2");
+  if (!(settings_.inertia_floor >= 0.0 && settings_.inertia_floor <= 1.0))
+    throw InputError("inertia_floor: expected a fraction of the starting time step in [0, 1] (0: no inertia scaling)");
   stages_.push_back(make_reset_forces());
   stages_.push_back(make_broad_phase());
   stages_.push_back(make_volumetric_law());
@@ -57,6 +59,7 @@ Simulation::Simulation(World world, EngineSettings settings) : world_(std::move(
     } else {
       world_.dt_s = std::isfinite(crit) ? settings_.dt_safety * crit : 1e-4;
     }
+    world_.dt_floor_s = settings_.inertia_floor * world_.dt_s;
     update_energy();
     world_.energy.initial_total_J = world_.energy.total();
   }
@@ -91,6 +94,7 @@ void Simulation::step() {
   // Bodies added to a run with an automatic step (e.g. fill rounds) may need a smaller one.
   if (world_.topology_version != dt_checked_version_) {
     dt_checked_version_ = world_.topology_version;
+    raise_inertia_to_floor();
     const double crit = a_priori_dt();
     dt_ceiling_s = settings_.dt_s > 0.0 ? settings_.dt_s : std::isfinite(crit) ? settings_.dt_safety * crit : 1e-4;
     if (settings_.dt_s <= 0.0 && world_.dt_s > dt_ceiling_s) world_.dt_s = dt_ceiling_s;
@@ -107,19 +111,33 @@ void Simulation::step() {
   update_energy();
 }
 
-double Simulation::a_priori_dt() const {
-  double dt = std::numeric_limits<double>::infinity();
+double Simulation::a_priori_dt(const Body& b) const {
   const auto& mats = world_.materials;
   const double factor = world_.contact_model.stiffness_factor();  // the normal law's stiffest branch
-  for (const Body& b : world_.bodies) {
-    if (!b.dynamic()) continue;
-    const double r = b.shape->local.r_eq();
-    double k = 0.0;
-    for (int j = 0; j < mats.size(); ++j)
-      k = std::max(k, mats.pair(b.material, j).kv_N_m3 * factor * 4.0 / 3.0 * M_PI * r * r + mats.pair(b.material, j).ks_N_m);
-    dt = std::min(dt, 2.0 * std::sqrt(b.mass_kg / k));
-  }
+  const double r = b.shape->local.r_eq();
+  double k = 0.0;
+  for (int j = 0; j < mats.size(); ++j)
+    k = std::max(k, mats.pair(b.material, j).kv_N_m3 * factor * 4.0 / 3.0 * M_PI * r * r + mats.pair(b.material, j).ks_N_m);
+  return 2.0 * std::sqrt(b.inertial_mass_kg() / k);
+}
+
+double Simulation::a_priori_dt() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (const Body& b : world_.bodies)
+    if (b.dynamic()) dt = std::min(dt, a_priori_dt(b));
   return dt;
+}
+
+void Simulation::raise_inertia_to_floor() {
+  if (!(world_.dt_floor_s > 0.0)) return;
+  const double safe = world_.dt_floor_s / settings_.dt_safety;  // the critical step the floor needs
+  for (int i = 0; i < static_cast<int>(world_.bodies.size()); ++i) {
+    const Body& b = world_.bodies[i];
+    if (!b.dynamic()) continue;
+    const double crit = a_priori_dt(b);
+    // dt_c grows with the square root of the inertia; the margin keeps round-off below the floor.
+    if (crit < safe) world_.scale_inertia(i, (safe / crit) * (safe / crit) * (1.0 + 1e-12));
+  }
 }
 
 int Simulation::real_contacts() const {
@@ -133,7 +151,7 @@ void Simulation::update_energy() {
   const Vec3 g = settings_.gravity_m_s2;
   for (const Body& b : world_.bodies) {
     if (!b.dynamic()) continue;
-    e.kinetic_J += 0.5 * b.mass_kg * b.v.squaredNorm() + 0.5 * b.L.dot(b.w);
+    e.kinetic_J += 0.5 * b.inertial_mass_kg() * b.v.squaredNorm() + 0.5 * b.L.dot(b.w);
     e.potential_J -= b.mass_kg * g.dot(b.x);
   }
   e.potential_max_J = std::max(e.potential_max_J, e.potential_J);

@@ -59,21 +59,23 @@ class LeapFrog final : public Stage {
         continue;
       }
       double power = 0.0;
-      const Vec3 f = damped(b.force, b.v + 0.5 * dt / b.mass_kg * b.force, lambda, power);
-      b.v += dt / b.mass_kg * f;
+      const double m = b.inertial_mass_kg();
+      const Vec3 I = b.inertial_moments_kg_m2();
+      const Vec3 f = damped(b.force, b.v + 0.5 * dt / m * b.force, lambda, power);
+      b.v += dt / m * f;
       b.x += dt * b.v;
 
       // Angular velocity predicted to time t for damping: from L(t) = L(t-dt/2) + dt/2 T.
       const Mat3 R = b.rotation();
       const Vec3 Lt = b.L + 0.5 * dt * b.torque;
-      const Vec3 wt = R * (R.transpose() * Lt).cwiseQuotient(b.inertia_kg_m2);
+      const Vec3 wt = R * (R.transpose() * Lt).cwiseQuotient(I);
       const Vec3 t = damped(b.torque, wt, lambda, power);
       const Vec3 Lt_damped = b.L + 0.5 * dt * t;
-      const Vec3 w_now = R * (R.transpose() * Lt_damped).cwiseQuotient(b.inertia_kg_m2);
+      const Vec3 w_now = R * (R.transpose() * Lt_damped).cwiseQuotient(I);
       const Quat q_half = (turn(w_now, 0.5 * dt) * b.q).normalized();
       b.L += dt * t;
       const Mat3 Rh = q_half.toRotationMatrix();
-      b.w = Rh * (Rh.transpose() * b.L).cwiseQuotient(b.inertia_kg_m2);
+      b.w = Rh * (Rh.transpose() * b.L).cwiseQuotient(I);
       b.q = (turn(b.w, dt) * b.q).normalized();
       power_[i] = power * dt;
       w.placements[i].update(b);
@@ -101,7 +103,7 @@ class LeapFrog final : public Stage {
     }
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.rolling_elastic_J,
-                     e.damping_J, e.friction_J, e.plastic_J, e.driven_work_J, e.removed_J, e.placed_J})
+                     e.damping_J, e.friction_J, e.plastic_J, e.driven_work_J, e.removed_J, e.placed_J, e.inertia_scaling_J})
       if (!std::isfinite(x)) {
         std::ostringstream m;
         m << "step " << w.step << ": the energy ledger is not finite (kinetic " << e.kinetic_J

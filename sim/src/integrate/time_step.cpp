@@ -11,6 +11,8 @@
 // are not exact: for a sliver the second pairs the small moment about its long axis with levers that
 // act about the other axes, and gave steps five to ten times too small after breaks. Both partners
 // moving can raise ω by up to √2: the default dt_safety 0.5 covers that.
+// With a floor (EngineSettings::inertia_floor), a body whose 2 / ω is below floor / dt_safety has its
+// inertia raised until it is not: ω² scales as 1 / inertia, so the factor is (floor_crit / dt_c)².
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
@@ -37,8 +39,9 @@ double body_critical_step(const World& w, int i) {
   // Body frame: the mass matrix is diagonal there; D = M^(-1/2).
   const Mat3 Rt = b.rotation().transpose();
   Vec6 D;
-  D.head<3>().setConstant(1.0 / std::sqrt(b.mass_kg));
-  for (int k = 0; k < 3; ++k) D[3 + k] = 1.0 / std::sqrt(b.inertia_kg_m2[k]);
+  D.head<3>().setConstant(1.0 / std::sqrt(b.inertial_mass_kg()));
+  const Vec3 I = b.inertial_moments_kg_m2();
+  for (int k = 0; k < 3; ++k) D[3 + k] = 1.0 / std::sqrt(I[k]);
   Mat6 A = Mat6::Zero();  // D K D
   bool any = false;
   const ContactModel& model = w.contact_model;
@@ -88,19 +91,24 @@ class TimeStepCheck final : public Stage {
     double dt_c = std::numeric_limits<double>::infinity();
     std::int64_t worst = -1;
     const int n = static_cast<int>(w.bodies.size());
+    const double safety = sim.settings().dt_safety;
+    const double floor_crit = w.dt_floor_s / safety;  // the critical step the floor needs (0: no floor)
     // Bodies added or replaced since the contact law ran (a break this step): measure next step.
     if (static_cast<int>(w.contact_start.size()) != n + 1 || w.contact_patches.size() != w.contacts.size()) return;
     for (int i = 0; i < n; ++i) {
       const Body& b = w.bodies[i];
       if (!b.dynamic()) continue;
-      const double d = body_critical_step(w, i);
+      double d = body_critical_step(w, i);
+      if (d < floor_crit) {  // inertia scaling: 2 / omega grows with the square root of the inertia
+        w.scale_inertia(i, (floor_crit / d) * (floor_crit / d) * (1.0 + 1e-12));
+        d = floor_crit;
+      }
       if (d < dt_c) {
         dt_c = d;
         worst = b.id;
       }
     }
     sim.contact_dt_s = dt_c;
-    const double safety = sim.settings().dt_safety;
     if (!(w.dt_s > dt_c)) {
       // Grow an adapted step back once the stiff contacts are gone (never above the ceiling).
       const double grown = std::min(safety * dt_c, sim.dt_ceiling_s);

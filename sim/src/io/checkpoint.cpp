@@ -1,6 +1,7 @@
 #include "ballast/sim/checkpoint.h"
 #include "ballast/sim/fnv1a.h"
 
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -89,11 +90,13 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
     o.pod(w.time_s);
     o.pod(w.step);
     o.pod(w.dt_s);
+    o.pod(w.dt_floor_s);
     o.pod(w.next_id);
     o.pod<std::uint8_t>(w.time_step_check_pending);
     const auto& e = w.energy;
     for (double x : {e.kinetic_J, e.potential_J, e.normal_elastic_J, e.shear_elastic_J, e.damping_J, e.friction_J,
-                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J, e.placed_J})
+                     e.driven_work_J, e.removed_J, e.initial_total_J, e.potential_max_J, e.plastic_J, e.rolling_elastic_J, e.placed_J,
+                     e.inertia_scaling_J})
       o.pod(x);
     // Materials, then explicit pair laws.
     o.pod<std::uint64_t>(w.materials.size());
@@ -149,6 +152,7 @@ void write_checkpoint(const World& w, const std::string& path, const std::string
       o.pod<std::uint8_t>(static_cast<std::uint8_t>(b.kind));
       o.pod(b.mass_kg);
       o.vec(b.inertia_kg_m2);
+      o.pod(b.inertia_scale);
       o.vec(b.x);
       for (double x : {b.q.w(), b.q.x(), b.q.y(), b.q.z()}) o.pod(x);
       o.vec(b.v);
@@ -209,12 +213,13 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
   w.time_s = in.pod<double>();
   w.step = in.pod<std::int64_t>();
   w.dt_s = in.pod<double>();
+  w.dt_floor_s = in.pod<double>();
   w.next_id = in.pod<std::int64_t>();
   w.time_step_check_pending = in.pod<std::uint8_t>() != 0;
   auto& e = w.energy;
   for (double* x : {&e.kinetic_J, &e.potential_J, &e.normal_elastic_J, &e.shear_elastic_J, &e.damping_J, &e.friction_J,
                     &e.driven_work_J, &e.removed_J, &e.initial_total_J, &e.potential_max_J, &e.plastic_J,
-                    &e.rolling_elastic_J, &e.placed_J})
+                    &e.rolling_elastic_J, &e.placed_J, &e.inertia_scaling_J})
     *x = in.pod<double>();
   const auto nm = in.count(1 << 16);
   for (std::uint64_t i = 0; i < nm; ++i) {
@@ -286,6 +291,8 @@ World read_checkpoint(const std::string& path, const std::string& fingerprint) {
     b.kind = static_cast<BodyKind>(kind);
     b.mass_kg = in.pod<double>();
     b.inertia_kg_m2 = in.vec();
+    b.inertia_scale = in.pod<double>();
+    if (!(b.inertia_scale >= 1.0 && std::isfinite(b.inertia_scale))) in.bad("inertia scale");
     b.x = in.vec();
     const double qw = in.pod<double>(), qx = in.pod<double>(), qy = in.pod<double>(), qz = in.pod<double>();
     b.q = Quat(qw, qx, qy, qz);

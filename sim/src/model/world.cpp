@@ -12,6 +12,15 @@ double EnergyLedger::residual() const {
   return (total() - initial_total_J) / scale;
 }
 
+void World::scale_inertia(int i, double factor) {
+  Body& b = bodies[i];
+  const double kinetic = 0.5 * b.inertial_mass_kg() * b.v.squaredNorm() + 0.5 * b.L.dot(b.w);
+  b.inertia_scale *= factor;
+  b.v /= factor;
+  b.w /= factor;  // L = I w with I scaled: the same L
+  energy.inertia_scaling_J += kinetic * (1.0 - 1.0 / factor);
+}
+
 int World::add(Body b) {
   b.id = next_id++;
   Placement p;

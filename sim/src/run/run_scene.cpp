@@ -130,6 +130,7 @@ nlohmann::json scene_summary(const Simulation& sim, const SceneRun& run, std::in
                    {"plastic_dissipated", e.plastic_J},
                    {"work_by_driven_bodies", e.driven_work_J},
                    {"placed_overlaps", e.placed_J},
+                   {"inertia_scaling_removed", e.inertia_scaling_J},
                    {"initial_total", e.initial_total_J},
                    {"balance_residual_relative", e.residual()}};
   s["notices"] = sim.notices();

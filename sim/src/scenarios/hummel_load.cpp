@@ -60,7 +60,7 @@ HummelResult run_hummel_shared(const io::ShapeSet& pack, const HummelSettings& s
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return s.peak_forces_N[a] < s.peak_forces_N[b]; });
   const double top = s.peak_forces_N[order.back()];
   std::int64_t plate = -1;
-  Simulation sim(hummel_world(pack, s, &plate), hummel_engine(s, s.load_damping));
+  Simulation sim(hummel_world(pack, s, &plate), hummel_load_engine(s));
   std::vector<BreakEvent> events;
   if (s.mechanisms.crushing) sim.insert_before("integrate", make_crushing(make_crush_settings(s.mechanisms), &events));
   for (RunObserver* ob : observers) ob->stage(sim, kn("load to ", top));
@@ -85,7 +85,7 @@ HummelResult run_hummel_shared(const io::ShapeSet& pack, const HummelSettings& s
     // a copy of this state, with the same controller state and that peak's program.
     while (next + 1 < order.size() && main.controller().phase() == Phase::load && main.force_N() >= s.peak_forces_N[order[next]]) {
       const double peak = s.peak_forces_N[order[next]];
-      Simulation branch_sim(World(sim.world()), hummel_engine(s, s.load_damping));
+      Simulation branch_sim(World(sim.world()), hummel_load_engine(s));
       std::vector<BreakEvent> branch_events = events;
       if (s.mechanisms.crushing) branch_sim.insert_before("integrate", make_crushing(make_crush_settings(s.mechanisms), &branch_events));
       branch_sim.notices() = sim.notices();
@@ -109,7 +109,7 @@ HummelResult run_hummel(const io::ShapeSet& pack, const HummelSettings& s, const
   HummelResult result;
   for (double peak : s.peak_forces_N) {
     std::int64_t plate = -1;
-    Simulation sim(hummel_world(pack, s, &plate), hummel_engine(s, s.load_damping));
+    Simulation sim(hummel_world(pack, s, &plate), hummel_load_engine(s));
     std::vector<BreakEvent> events;
     if (s.mechanisms.crushing) sim.insert_before("integrate", make_crushing(make_crush_settings(s.mechanisms), &events));
     std::ostringstream label;

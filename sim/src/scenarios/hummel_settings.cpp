@@ -47,6 +47,8 @@ void validate(const HummelSettings& s) {
   if (!(s.frame_stiffness_N_m >= 0.0 && std::isfinite(s.frame_stiffness_N_m)))
     throw InputError("frame_stiffness_N_m: expected a non-negative stiffness in N/m (0: rigid frame)");
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) throw InputError("dt_safety: expected a fraction in (0, 1]");
+  if (!(s.inertia_floor >= 0.0 && s.inertia_floor <= 1.0))
+    throw InputError("inertia_floor: expected a fraction of the starting time step in [0, 1] (0: off)");
   if (s.record_every < 1) throw InputError("record_every: expected a positive number of steps");
   validate_pair_values(s.rock.kv_N_m3, s.rock.ks_N_m, s.rock.friction_deg, "rock");
   validate_pair_values(s.steel.kv_N_m3, s.steel.ks_N_m, s.steel.friction_deg, "steel");
@@ -97,6 +99,10 @@ config::Schema hummel_schema(HummelSettings& s) {
       .optional_number("rock_steel_friction_deg", &s.rock_steel_friction_deg, "degrees",
                        "rock-steel (wall and plate) friction instead of the smaller of the two (unset)", Range::angle())
       .number("dt_safety", &s.dt_safety, "1", "fraction of the critical time step used", {0.0, 1.0, true, false})
+      .number("inertia_floor", &s.inertia_floor, "1",
+              "loading: no body may pull the time step below this fraction of the starting step; one that would has its "
+              "inertia (not its weight) scaled, momentum kept (0: off)",
+              {0.0, 1.0, false, false})
       .integer("record_every", &s.record_every, "steps between curve samples", 1, 1000000)
       .mechanisms(&s.mechanisms, true);
   return c;
@@ -124,7 +130,9 @@ nlohmann::json to_json(const HummelSettings& s) {
   j["time_step"] = {{"policy", "adapt: when the step exceeds the smallest critical step of the bodies on their current contacts "
                                "(checked every dt_check_every steps and after every break) it drops to dt_safety x that step; it "
                                "grows back when dt_safety x the critical step exceeds it by dt_grow_margin, never above "
-                               "dt_safety x the a-priori step"},
+                               "dt_safety x the a-priori step; while loading, never below inertia_floor x the starting step: "
+                               "a body that would set a shorter one has its inertia (mass and moments for acceleration, not its "
+                               "weight) raised, momentum kept (result.inertia_scaling says how many and how much)"},
                     {"dt_check_every", e.dt_check_every},
                     {"dt_grow_margin", e.dt_grow_margin}};
   j["press"] = {{"program", "load to each peak at plate_speed_m_s, hold hold_s, cycles unload-reload cycles, unload to zero force"},
@@ -139,6 +147,12 @@ EngineSettings hummel_engine(const HummelSettings& s, double damping) {
   EngineSettings e;
   e.damping = damping;
   e.dt_safety = s.dt_safety;
+  return e;
+}
+
+EngineSettings hummel_load_engine(const HummelSettings& s) {
+  EngineSettings e = hummel_engine(s, s.load_damping);
+  e.inertia_floor = s.inertia_floor;
   return e;
 }
 

@@ -86,6 +86,17 @@ bool LoadTest::iterate() {
     for (RunObserver* ob : observers_) ob->moment(sim, "end");
     r_.steps = sim.world().step;
     r_.dt_s = sim.world().dt_s;
+    r_.dt_floor_s = sim.world().dt_floor_s;
+    r_.inertia_scaled_bodies = 0;
+    r_.inertia_added_kg = 0.0;
+    r_.inertia_scale_max = 1.0;
+    for (const Body& b : sim.world().bodies) {
+      if (!b.dynamic() || b.inertia_scale == 1.0) continue;
+      ++r_.inertia_scaled_bodies;
+      r_.inertia_added_kg += (b.inertia_scale - 1.0) * b.mass_kg;
+      r_.inertia_scale_max = std::max(r_.inertia_scale_max, b.inertia_scale);
+    }
+    r_.inertia_scaling_J = sim.world().energy.inertia_scaling_J;
     r_.notices = sim.notices();
     wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r_.wall_s = wall_s_;

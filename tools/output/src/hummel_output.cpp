@@ -68,6 +68,11 @@ nlohmann::json hummel_peak_json(const sim::HummelPeakResult& p) {
           {"unloading_work_J", t.unloading_work_J},
           {"steps", t.steps},
           {"dt_s", t.dt_s},
+          {"inertia_scaling", {{"dt_floor_s", t.dt_floor_s},
+                               {"bodies", t.inertia_scaled_bodies},
+                               {"added_inertia_kg", t.inertia_added_kg},
+                               {"largest_scale", t.inertia_scale_max},
+                               {"kinetic_energy_removed_J", t.inertia_scaling_J}}},
           {k::wall_s, t.wall_s},
           {"notices", t.notices},
           {"stopped_early", t.stopped}};

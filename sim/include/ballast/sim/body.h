@@ -34,6 +34,9 @@ struct Body {
   BodyKind kind = BodyKind::dynamic;
   double mass_kg = 0.0;
   Vec3 inertia_kg_m2 = Vec3::Zero();  // principal moments, body frame
+  // Inertial mass scaling (EngineSettings::inertia_floor): the body resists acceleration with
+  // inertia_scale x its mass and moments; its weight stays mass_kg g. 1 unless the floor raised it.
+  double inertia_scale = 1.0;
   Vec3 x = Vec3::Zero();
   Quat q = Quat::Identity();
   Vec3 v = Vec3::Zero();
@@ -45,6 +48,8 @@ struct Body {
   std::int64_t parent = -1;  // the body it broke from, or -1
   int generation = 0;        // times split since the start
 
+  double inertial_mass_kg() const { return inertia_scale * mass_kg; }
+  Vec3 inertial_moments_kg_m2() const { return inertia_scale * inertia_kg_m2; }
   bool moves() const { return kind != BodyKind::fixed; }
   bool dynamic() const { return kind == BodyKind::dynamic; }
   Mat3 rotation() const { return q.toRotationMatrix(); }

@@ -12,7 +12,7 @@
 
 namespace ballast::sim {
 
-inline constexpr unsigned kCheckpointVersion = 2;
+inline constexpr unsigned kCheckpointVersion = 3;
 
 void write_checkpoint(const World& world, const std::string& path, const std::string& fingerprint = "");
 // Errors (InputError): not a checkpoint, another version, damaged (checksum), truncated or

@@ -33,6 +33,14 @@ struct EngineSettings {
   // by dt_grow_margin, e.g. once a squeezed fragment is released.
   UnstablePolicy on_unstable = UnstablePolicy::adapt;
   double dt_grow_margin = 1.25;
+  // Inertial mass scaling, as a fraction f of the step the run starts with (0: off). No body may pull
+  // the step below f x that step: a body whose critical step (a-priori, or on its contacts at a check)
+  // is shorter has its inertia -- mass and moments of inertia for acceleration, not its weight --
+  // raised until its step is the floor, its momentum kept and the kinetic energy this removes booked
+  // (EnergyLedger::inertia_scaling_J). Thin fragments pressed against their siblings are what it
+  // scales in a crushing test; in a quasi-static test their inertia is negligible against the contact
+  // forces, and docs/hummel.md measures that the curve does not change beyond the scatter between packs.
+  double inertia_floor = 0.0;
   double verlet_margin_rel = 0.1;  // Verlet margin as a fraction of the smallest dynamic r_eq
   double blowup_factor = 100.0;    // stop when kinetic energy exceeds this x (initial energy + work in + 1 J·scale)
   // Stop when |total - initial| exceeds this fraction of the ledger's largest term: energy created or
@@ -102,6 +110,10 @@ class Simulation {
   // A = (4/3) pi r_eq^2 (more than any cross-section of the rock) and the stiffest pair law of its
   // material; with k_s small, twice Yade's estimate sqrt(rho r_eq / k_v). Infinite without bodies.
   double a_priori_dt() const;
+  double a_priori_dt(const Body& b) const;  // the same bound for one dynamic body
+  // With a floor (EngineSettings::inertia_floor): raises the inertia of every body whose a-priori
+  // step is below it (run when bodies change, e.g. fragments born).
+  void raise_inertia_to_floor();
   // Critical step from the current contacts: min over bodies of 2 / ω_max, ω_max the fastest mode of the
   // body (translation and rotation coupled) on the stiffness of its contacts (see time_step.cpp).
   double contact_dt() const { return contact_dt_s; }

@@ -32,11 +32,14 @@ struct EnergyLedger {
   // step's penetration: k_v V² / 2A), cumulative: it enters the balance like work put in, so that a
   // pack placed with overlaps does not count as energy created.
   double placed_J = 0.0;
+  // Kinetic energy removed when a body's inertia was scaled up with its momentum kept
+  // (EngineSettings::inertia_floor), cumulative: it leaves like dissipation.
+  double inertia_scaling_J = 0.0;
   double initial_total_J = 0.0;   // total at step 0
   double potential_max_J = -std::numeric_limits<double>::infinity();  // highest potential seen (bodies added later raise it)
   double total() const {
     return kinetic_J + potential_J + normal_elastic_J + shear_elastic_J + damping_J + friction_J - driven_work_J + removed_J +
-           plastic_J + rolling_elastic_J - placed_J;
+           plastic_J + rolling_elastic_J - placed_J + inertia_scaling_J;
   }
   double residual() const;
 };
@@ -60,6 +63,9 @@ class World {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  // The step below which no body may pull it (EngineSettings::inertia_floor; 0: none), set when the
+  // run starts: a body whose critical step is shorter gets its inertia scaled instead.
+  double dt_floor_s = 0.0;
   // The next step checks the critical time step whatever the step count (set after a break: small
   // fragments in deep contacts are much stiffer for their mass than their parent).
   bool time_step_check_pending = false;
@@ -75,6 +81,9 @@ class World {
   void replace(int i, Body b);
   // Removes the bodies for which `drop` is true; returns how many. Their contacts are dropped.
   int remove_if(const std::function<bool(const Body&)>& drop);
+  // Raises body i's inertia by `factor` (> 1) with its linear and angular momentum kept; the kinetic
+  // energy this removes goes to energy.inertia_scaling_J (EngineSettings::inertia_floor).
+  void scale_inertia(int i, double factor);
   int dynamic_count() const;
   double dynamic_mass_kg() const;
   // Smallest r_eq over dynamic bodies (m); 0 if none.

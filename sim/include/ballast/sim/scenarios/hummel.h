@@ -64,6 +64,9 @@ struct HummelSettings {
   Material steel{"steel", 7850.0, 2e11, 4e5, 30.96, false};
   std::optional<double> rock_steel_kv_N_m3, rock_steel_ks_N_m, rock_steel_friction_deg;
   double dt_safety = 0.5;
+  // Loading only: no body may pull the step below this fraction of the step the loading starts with;
+  // one that would has its inertia scaled (EngineSettings::inertia_floor; 0: off).
+  double inertia_floor = 0.5;
   int record_every = 20;
 };
 
@@ -109,5 +112,7 @@ HummelResult run_hummel_shared(const io::ShapeSet& pack, const HummelSettings& s
 // highest rock (returned id), with the settings' materials, pair law and contact model.
 World hummel_world(const io::ShapeSet& pack, const HummelSettings& s, std::int64_t* plate_id);
 EngineSettings hummel_engine(const HummelSettings& s, double damping);
+// The loading's engine: load_damping and the inertia floor (filling runs without one).
+EngineSettings hummel_load_engine(const HummelSettings& s);
 
 }  // namespace ballast::sim

@@ -29,6 +29,11 @@ struct LoadTestResult {
   double loading_work_J = 0.0, unloading_work_J = 0.0;  // ∫ F d(plate travel) while loading or holding / unloading
   std::int64_t steps = 0;  // the world's step count at the end
   double dt_s = 0.0;       // the time step at the end
+  double dt_floor_s = 0.0; // the inertia-scaling floor of the step (0: none; EngineSettings::inertia_floor)
+  // Inertia scaling at the end: bodies with a raised inertia, the inertia they were given beyond their
+  // mass (sum of (scale - 1) m), the largest scale, and the kinetic energy the raising removed.
+  int inertia_scaled_bodies = 0;
+  double inertia_added_kg = 0.0, inertia_scale_max = 1.0, inertia_scaling_J = 0.0;
   double wall_s = 0.0;
   std::vector<std::string> notices;
   bool stopped = false;    // an observer ended it early

@@ -8,7 +8,9 @@
 # friction 24°) except in the control "shifted" (k_v 3e11, friction 16°).
 #   [PACKS=N] bash scripts/bench-confusion.sh [OUT] [REALISATIONS] [MAGNITUDE]
 # PACKS: the packs the scatter between packs is measured on (calib.toml's two seeds and PACKS - 2
-# scatter seeds; default 16). CASES: a space-separated subset of the cases (default all).
+# scatter seeds; default 16). CASES: a space-separated subset of the cases (default all). FIRST: the
+# first realisation's number (default 1; realisations FIRST .. FIRST + REALISATIONS - 1, each with its
+# own seeds: FIRST=4 runs fresh ones beside an OUT that holds 1-3).
 # MAGNITUDE "a" (default) or "b" (the weaker one). One line per diagnosis goes to OUT/confusion.tsv as
 # it finishes; a rerun into OUT skips the diagnoses already there (delete a line to redo it). The
 # matrix (truth x verdict) is printed at the end. About 3-6 minutes per diagnosis on 2 cores.
@@ -23,6 +25,9 @@ case "$packs" in '' | *[!0-9]*) echo "bench-confusion.sh: PACKS must be a whole 
 [ "$packs" -ge 3 ] && [ "$packs" -lt 1000 ] || { echo "bench-confusion.sh: PACKS must be from 3 to 999 (the recordings use seeds from 1000), got $packs" >&2; exit 2; }
 scatter=$(seq -s ', ' 3 "$packs")
 case "$realisations" in '' | *[!0-9]*) echo "bench-confusion.sh: REALISATIONS must be a whole number, got '$realisations'" >&2; exit 2 ;; esac
+first=${FIRST:-1}
+case "$first" in '' | *[!0-9]*) echo "bench-confusion.sh: FIRST must be a whole number, got '$first'" >&2; exit 2 ;; esac
+[ "$first" -ge 1 ] || { echo "bench-confusion.sh: FIRST must be 1 or more, got $first" >&2; exit 2; }
 case "$magnitude" in a | b) ;; *) echo "bench-confusion.sh: MAGNITUDE must be a or b, got '$magnitude'" >&2; exit 2 ;; esac
 mkdir -p "$out"
 out=$(cd "$out" && pwd)  # absolute: calib.toml's pack_cache would otherwise be read relative to the case's folder
@@ -55,7 +60,7 @@ for c in $run_cases; do
   case " $cases " in *" $c "*) ;; *) echo "bench-confusion.sh: unknown case '$c' in CASES (expected some of: $cases)" >&2; exit 2 ;; esac
 done
 
-for r in $(seq 1 "$realisations"); do
+for r in $(seq "$first" $((first + realisations - 1))); do
   for c in $run_cases; do
     if awk -F'\t' -v c="$c" -v m="$magnitude" -v r="$r" '$1 == c && $2 == m && $3 == r { found = 1 } END { exit !found }' "$table"; then
       continue

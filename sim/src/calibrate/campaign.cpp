@@ -458,6 +458,19 @@ CampaignResult Campaign::run() {
   run_points("best", {post.mode}, {}, true);
 
   CampaignResult out;
+  {  // Points left out of the response surface: a run failed or was stopped on one of their packs.
+    size_t left_out = 0;
+    std::string first;
+    for (const auto& pt : points_)
+      if (!pt.ok) {
+        ++left_out;
+        for (const auto& r : pt.runs)
+          if (!r.ok && first.empty()) first = r.error;
+      }
+    if (left_out > 0)
+      notices_.push_back(std::to_string(left_out) + " of " + std::to_string(points_.size()) +
+                         " points are left out of the response surface (a run failed or stopped; the first: " + first + ")");
+  }
   const Misfit real(y_rec_, sigma(false), weight_);
   for (auto& pt : points_)
     pt.chi2 = pt.ok ? real.chi2(Eigen::Map<const Eigen::VectorXd>(pt.mean_features.data(), nf_)) : kNaN;

@@ -1,10 +1,12 @@
 #include "ballast/sim/calibrate/evaluation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 
 #include "ballast/shape/generate/generator.h"
 #include "ballast/sim/sim_error.h"
@@ -109,13 +111,36 @@ SimulatedCurve thin(const LoadTestResult& t, double peak) {
 
 }  // namespace
 
+// Ends a loading once the sample has broken more than `cap` times (CalibrationProblem::max_breaks_per_rock).
+class BreakCap final : public RunObserver {
+ public:
+  explicit BreakCap(long cap) : cap_(cap) {}
+  bool stop(const CurveSample& s) override {
+    if (cap_ > 0 && s.breaks > cap_) hit_ = std::max<long>(hit_, s.breaks);
+    return hit_ > 0;
+  }
+  long hit() const { return hit_; }
+
+ private:
+  long cap_, hit_ = 0;
+};
+
 EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& pack, const EvaluationTask& task) {
   EvaluationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     HummelSettings s = p.settings_at(task.values);
     s.seed = task.seed;
-    const HummelResult h = run_hummel_shared(pack, s);
+    const long rocks = static_cast<long>(pack.shapes.size());
+    BreakCap cap(p.max_breaks_per_rock > 0.0 ? std::max(1L, std::lround(p.max_breaks_per_rock * double(rocks))) : 0L);
+    const HummelResult h = run_hummel_shared(pack, s, {&cap});
+    if (h.stopped) {
+      std::ostringstream m;
+      m << "stopped after " << cap.hit() << " breaks, more than max_breaks_per_rock " << p.max_breaks_per_rock << " x "
+        << rocks << " rocks: the sample pulverised, far from a Hummel test's breakage (the point is left out)";
+      r.breaks = static_cast<int>(cap.hit());
+      throw RunError(m.str());
+    }
     const std::vector<double> peaks = s.peak_forces_N;
     for (const auto& rec : p.recordings) {
       size_t k = 0;

@@ -75,6 +75,7 @@ std::string CalibrationProblem::fingerprint() const {
   j["scatter_seeds"] = scatter_seeds;
   j["rock_count"] = rock_count;
   j["shapes_file"] = shapes_file;
+  j["max_breaks_per_rock"] = max_breaks_per_rock;
   for (const auto& p : parameters) j["parameters"].push_back({p.key, p.min, p.max, p.log_scale});
   j["features"] = feature_names();
   return fnv1a_hex(j.dump());
@@ -152,6 +153,9 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
   p.zoom_points = stage_points(c, "zoom_points", ce);
   p.posterior_points = stage_points(c, "posterior_points", ce);
   p.threads = static_cast<int>(c.integer("threads", 0, ce, 0));
+  p.max_breaks_per_rock = c.number("max_breaks_per_rock", p.max_breaks_per_rock, ce);
+  if (!(p.max_breaks_per_rock >= 0.0 && p.max_breaks_per_rock <= 1e6))
+    c.fail(c.node("max_breaks_per_rock"), "max_breaks_per_rock", "expected a number of breaks per rock from 0 (no limit) to 1e6");
   c.finish("docs/calibrate.md");
 
   config::CheckedTable sc(config::subtable(root, "scenario", path), path, "scenario");

@@ -94,12 +94,14 @@ HummelResult run_hummel_shared(const io::ShapeSet& pack, const HummelSettings& s
       while (branch.iterate()) {
       }
       finish(order[next], branch.take_result(), branch_sim.world());
+      result.stopped = result.stopped || result.peaks[order[next]].test.stopped;
       ++next;
     }
     if (!main.iterate()) break;
   }
   finish(order.back(), main.take_result(), sim.world());
-  if (next + 1 != order.size()) throw std::logic_error("run_hummel_shared: a lower peak was never reached by the loading");
+  result.stopped = result.stopped || result.peaks[order.back()].test.stopped;
+  if (!result.stopped && next + 1 != order.size()) throw std::logic_error("run_hummel_shared: a lower peak was never reached by the loading");
   return result;
 }
 

@@ -104,6 +104,24 @@ TEST_CASE("Hummel: a peak the sample cannot reach is an input error, not a run f
   CHECK_THROWS_WITH(run_hummel(pack.pack, s), Catch::Contains("cannot be reached before the plate meets the base"));
 }
 
+TEST_CASE("Hummel: an observer that stops the shared loading before a lower peak ends the run without an error",
+          "[sim][hummel]") {
+  struct StopAt final : RunObserver {
+    bool stop(const CurveSample& s) override { return s.force_N > 3e3; }
+  } stop_at;
+  HummelSettings s = small();
+  s.peak_forces_N = {12e3, 6e3};
+  const HummelPack pack = fill_hummel(rocks(3), s);
+  const HummelResult r = run_hummel_shared(pack.pack, s, {&stop_at});
+  CHECK(r.stopped);
+  REQUIRE(r.peaks.size() == 2);
+  CHECK(r.peaks[0].test.stopped);  // the 12 kN loading, stopped at about 3 kN
+  REQUIRE_FALSE(r.peaks[0].test.curve.empty());
+  CHECK(r.peaks[0].test.curve.back().force_N > 3e3);
+  CHECK(r.peaks[0].test.peak_force_N < 6e3);
+  CHECK(r.peaks[1].test.curve.empty());  // 6 kN was never reached
+}
+
 TEST_CASE("Hummel: lower peaks branched off one loading give the runs to each peak, bit for bit", "[sim][hummel][slow]") {
   HummelSettings s = small();
   s.peak_forces_N = {12e3, 6e3};

@@ -55,6 +55,10 @@ struct CalibrationProblem {
   // refit starts at the baseline's best fit with the mechanism off). They enter the response surface.
   std::vector<std::vector<double>> start_points;
   int threads = 0;                      // local worker threads (0: the machine's cores)
+  // A run stops, and its point is left out of the response surface, once its sample has broken more
+  // than this many times per rock it started with (0: never): a pulverised sample is far from any
+  // Hummel recording, and its thousands of fragments make it the campaign's slowest run by far.
+  double max_breaks_per_rock = 3.0;
   std::vector<FreeParameter> parameters;
   FeatureSpec spec;
   std::vector<RecordingInput> recordings;

@@ -97,6 +97,9 @@ struct HummelPeakResult {
 
 struct HummelResult {
   std::vector<HummelPeakResult> peaks;  // in the order of s.peak_forces_N
+  // An observer ended a loading early (RunObserver::stop): that peak's result says where, and the
+  // peaks its loading had not reached yet are left empty.
+  bool stopped = false;
 };
 
 // Loads the filled pack to each peak force in turn, each from the same filled pack. Throws InputError

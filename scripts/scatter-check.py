@@ -9,7 +9,11 @@ whose features differ from the ones before (recordings to the same peak share th
   - the mean chi2 per feature of each pack left out and scored against the others' mean and shrunk
     covariance (x (1 + 1/(n-1))), for several intensities: about 1 when the covariance is right,
   - per feature the sd between packs and the robust 1.4826 x median absolute deviation (mm): a ratio
-    well above 1 is a heavy tail.
+    well above 1 is a heavy tail,
+  - per kind of feature (load_0.5, max, ...) over the recordings, the mean squared residual of the
+    recordings against the best fit's seed mean, over the scatter variance alone and over the total
+    diagonal noise the calibration uses (1.5 scatter + sensor + surface): about 1 and below 1 when
+    the recordings' packs scatter as the calibration's do.
 Pure Python (no numpy), a few seconds for 16 packs."""
 import collections, json, math, sys
 
@@ -111,6 +115,19 @@ def main():
             mad = dev[len(dev) // 2] if len(dev) % 2 else (dev[len(dev) // 2 - 1] + dev[len(dev) // 2]) / 2
             sd = math.sqrt(sum((a - sum(v) / len(v)) ** 2 for a in v) / (len(v) - 1))
             print("  %-18s sd %7.3f mm  1.4826 MAD %7.3f mm  max %7.3f mm" % (names[i], 1e3 * sd, 1e3 * 1.4826 * mad, 1e3 * max(v)))
+
+    residuals(json.load(open(d + "/calibration.json"))["noise"]["features"])
+
+
+def residuals(features):
+    by_kind = collections.OrderedDict()
+    for f in features:
+        z = f["recording"] - f["best_fit_mean"]
+        total = 1.5 * f["scatter_sd"] ** 2 + f["sensor_sd"] ** 2 + f["surrogate_sd"] ** 2
+        by_kind.setdefault(f["name"].split(".", 1)[1], []).append((z * z / max(f["scatter_sd"] ** 2, 1e-30), z * z / total))
+    print("\nresiduals of the recordings against the best fit (mean over %d recordings):" % len(next(iter(by_kind.values()))))
+    for kind, v in by_kind.items():
+        print("  %-14s z^2 / scatter^2 %5.2f   z^2 / total diagonal noise %5.2f" % (kind, sum(a for a, _ in v) / len(v), sum(b for _, b in v) / len(v)))
 
 
 main()

@@ -139,6 +139,7 @@ EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& pack,
       m << "stopped after " << cap.hit() << " breaks, more than max_breaks_per_rock " << p.max_breaks_per_rock << " x "
         << rocks << " rocks: the sample pulverised, far from a Hummel test's breakage (the point is left out)";
       r.breaks = static_cast<int>(cap.hit());
+      for (const auto& pk : h.peaks) r.steps = std::max(r.steps, pk.test.steps);  // the loading that stopped
       throw RunError(m.str());
     }
     const std::vector<double> peaks = s.peak_forces_N;

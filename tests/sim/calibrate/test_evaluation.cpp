@@ -34,6 +34,8 @@ TEST_CASE("calibrate: a run whose sample breaks more than max_breaks_per_rock ti
   CHECK(capped.features.empty());
   CHECK(capped.breaks > 2);
   CHECK(capped.breaks < whole.breaks);
+  CHECK(capped.steps > 0);
+  CHECK(capped.steps < whole.steps);
   CHECK_THAT(capped.error, Catch::Contains("pulverised") && Catch::Contains("max_breaks_per_rock"));
 
   p.max_breaks_per_rock = double(whole.breaks + 1) / double(rocks);  // above what the run needs: untouched

@@ -106,7 +106,8 @@ class Simulation {
   // Runs one step. Throws SimError on an abnormal state (NaN, energy blow-up, unstable step under
   // the `stop` policy) — the caller writes a checkpoint first: the state is the one before the step.
   void step();
-  // The a-priori critical time step: min over dynamic bodies of 2 sqrt(m / (k_v A + k_s)) with
+  // The a-priori critical time step: min over dynamic bodies of 2 sqrt(m / (k_v A + k_s)) (m the inertial
+  // mass: scaled by an inertia floor) with
   // A = (4/3) pi r_eq^2 (more than any cross-section of the rock) and the stiffest pair law of its
   // material; with k_s small, twice Yade's estimate sqrt(rho r_eq / k_v). Infinite without bodies.
   double a_priori_dt() const;

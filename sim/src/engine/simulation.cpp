@@ -135,8 +135,7 @@ void Simulation::raise_inertia_to_floor() {
     const Body& b = world_.bodies[i];
     if (!b.dynamic()) continue;
     const double crit = a_priori_dt(b);
-    // dt_c grows with the square root of the inertia; the margin keeps round-off from leaving it under the floor.
-    if (crit < safe) world_.scale_inertia(i, (safe / crit) * (safe / crit) * (1.0 + 1e-12));
+    if (crit < safe) world_.raise_critical_step(i, crit, safe);
   }
 }
 

@@ -99,8 +99,8 @@ class TimeStepCheck final : public Stage {
       const Body& b = w.bodies[i];
       if (!b.dynamic()) continue;
       double d = body_critical_step(w, i);
-      if (d < floor_crit) {  // inertia scaling: 2 / omega grows with the square root of the inertia
-        w.scale_inertia(i, (floor_crit / d) * (floor_crit / d) * (1.0 + 1e-12));
+      if (d < floor_crit) {  // inertia scaling
+        w.raise_critical_step(i, d, floor_crit);
         d = floor_crit;
       }
       if (d < dt_c) {

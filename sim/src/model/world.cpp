@@ -21,6 +21,11 @@ void World::scale_inertia(int i, double factor) {
   energy.inertia_scaling_J += kinetic * (1.0 - 1.0 / factor);
 }
 
+void World::raise_critical_step(int i, double critical_s, double target_s) {
+  const double ratio = target_s / critical_s;
+  scale_inertia(i, ratio * ratio * (1.0 + 1e-12));
+}
+
 int World::add(Body b) {
   b.id = next_id++;
   Placement p;

@@ -84,6 +84,10 @@ class World {
   // Raises body i's inertia by `factor` (> 1) with its linear and angular momentum kept; the kinetic
   // energy this removes goes to energy.inertia_scaling_J (EngineSettings::inertia_floor).
   void scale_inertia(int i, double factor);
+  // Raises body i's inertia so that its critical step, `critical_s` now, becomes `target_s` (> critical_s):
+  // the critical step grows with the square root of the inertia, so the factor is (target / critical)^2,
+  // with a margin of 1e-12 that keeps round-off from leaving it just under the target.
+  void raise_critical_step(int i, double critical_s, double target_s);
   int dynamic_count() const;
   double dynamic_mass_kg() const;
   // Smallest r_eq over dynamic bodies (m); 0 if none.

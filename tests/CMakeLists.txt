@@ -12,11 +12,12 @@ target_compile_definitions(test_shape PRIVATE BALLAST_SHARED_DIR="${CMAKE_SOURCE
                                               BALLAST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                               BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE})
 ballast_target_defaults(test_shape)
-# PCL's own PCD reader and writer are the oracle of scan/test_read_pcd.cpp (the library reads PCD itself).
+# PCL's own PCD reader and writer are the oracle of scan/test_read_pcd.cpp (the library reads PCD itself),
+# and its NormalEstimation that of scan/test_read_point_cloud.cpp (the library searches FLANN itself).
 if(NOT TARGET MPI::MPI_C)
   add_library(MPI::MPI_C INTERFACE IMPORTED)
 endif()
-find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features)
 target_include_directories(test_shape SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(test_shape PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(test_shape PRIVATE ${PCL_LIBRARIES})

@@ -1,5 +1,10 @@
 // Outlier removal of point clouds (clean_point_cloud): a clean cloud keeps every point of its surface,
-// and points placed off the surface are the ones removed, each reported at its distance from the rest.
+// and points placed off the surface are the ones removed, each reported at its distance from the rest;
+// the normals are PCL's NormalEstimation's.
+#include <pcl/features/normal_3d.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
 #include <catch2/catch.hpp>
 
 #include "ballast/shape/scan/read_point_cloud.h"
@@ -55,5 +60,43 @@ TEST_CASE("clean_point_cloud: points off the surface are removed, at their dista
     // float coordinates inside PCL: a relative 1e-6 slack; random gaps in the cloud: two spacings
     CHECK(got[i] >= heights[i] * (1 - 1e-6));
     CHECK(got[i] <= std::hypot(heights[i], 2 * spacing) * (1 + 1e-6));
+  }
+}
+
+TEST_CASE("clean_point_cloud: the normals are PCL's NormalEstimation's, bit for bit", "[convert][scan]") {
+  // clean_point_cloud searches FLANN in one batch, with the tree and search settings of PCL's
+  // KdTreeFLANN; the oracle is PCL's own per-point search and normal (16 neighbours), turned outward by
+  // the same rule. The scan's vertices, on a regular triangulation, have many neighbours at equal
+  // distances: the two searches must break those ties alike.
+  const auto s = test::synthetic(54, 14, scan::ScanForm::Flat, 8000, 0.002);
+  Rng rng(9);
+  scan::TriangleMesh vertices = s.mesh;
+  vertices.triangles.clear();
+  for (scan::TriangleMesh cloud : {scan::sample_point_cloud(s.mesh, 1500, rng), vertices}) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const Vec3& v : cloud.vertices)
+      points->push_back(pcl::PointXYZ(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())));
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+    ne.setInputCloud(points);
+    ne.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+    ne.setKSearch(16);
+    pcl::PointCloud<pcl::Normal> normals;
+    ne.compute(normals);
+
+    const scan::CloudCleaning c = scan::clean_point_cloud(cloud);
+    REQUIRE(c.removed == 0);
+    REQUIRE(cloud.normals.size() == points->size());
+    Vec3 centroid = Vec3::Zero();
+    for (const auto& p : points->points) centroid += Vec3(p.x, p.y, p.z);
+    centroid /= static_cast<double>(points->size());
+    size_t same = 0;
+    for (size_t i = 0; i < points->size(); ++i) {
+      const Vec3 p((*points)[i].x, (*points)[i].y, (*points)[i].z);
+      Vec3 n(normals[i].normal_x, normals[i].normal_y, normals[i].normal_z);
+      if (n.dot(p - centroid) < 0) n = -n;
+      same += n == cloud.normals[i] ? 1 : 0;
+    }
+    INFO(points->size() << " points");
+    CHECK(same == points->size());
   }
 }

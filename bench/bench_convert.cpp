@@ -67,10 +67,11 @@ void BM_ConvertScan(benchmark::State& state) {
 BENCHMARK(BM_ConvertScan)->Arg(20000)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The real stones of ../shared/scans, sorted by path: meshes, then 1000-point clouds sampled from them
-// (seed 1, noise 0.05 % of the diagonal: a scanner's) written as .xyz beside the synthetic scans.
+// (seed 1, noise 0.05 % of the diagonal: a scanner's), then the meshes' own vertices as clouds (as a
+// photogrammetric cloud is: 160-13 500 points), written as .xyz beside the synthetic scans.
 const std::vector<std::string>& real_stones() {
   static std::vector<std::string> files = [] {
-    std::vector<std::string> meshes, clouds;
+    std::vector<std::string> meshes, clouds, vertex_clouds;
     const std::filesystem::path folder = std::filesystem::path(BALLAST_SOURCE_DIR) / ".." / "shared" / "scans";
     std::error_code ignored;
     for (const auto& e : std::filesystem::recursive_directory_iterator(folder, ignored)) {
@@ -89,8 +90,13 @@ const std::vector<std::string>& real_stones() {
               .string();
       scan::write_xyz(scan::sample_point_cloud(read.mesh, 1000, rng, 5e-4 * read.mesh.bounds().diagonal()), path);
       clouds.push_back(path);
+      scan::TriangleMesh vertices = read.mesh;
+      vertices.triangles.clear();
+      vertex_clouds.push_back(path.substr(0, path.size() - 10) + "_vertices.xyz");
+      scan::write_xyz(vertices, vertex_clouds.back());
     }
     meshes.insert(meshes.end(), clouds.begin(), clouds.end());
+    meshes.insert(meshes.end(), vertex_clouds.begin(), vertex_clouds.end());
     return meshes;
   }();
   return files;
@@ -122,7 +128,7 @@ void BM_ConvertRealStone(benchmark::State& state) {
   state.counters["input_size"] =
       record["triangles"].is_null() ? record["points"].get<double>() : record["triangles"].get<double>();
 }
-BENCHMARK(BM_ConvertRealStone)->DenseRange(0, 15)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ConvertRealStone)->DenseRange(0, 23)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The stages, on the 1M scan, to see where the time goes.
 void BM_Stages1M(benchmark::State& state) {

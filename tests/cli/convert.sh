@@ -22,6 +22,9 @@ set -e
 [ "$rc" -eq 1 ] || fail "convert with one bad file: exit code $rc, expected 1"
 [ "$(wc -l < "$tmp/stderr.txt")" -eq 1 ] || fail "expected exactly one error line, got: $(cat "$tmp/stderr.txt")"
 grep -q 'broken.stl' "$tmp/stderr.txt" || fail "the error does not name the bad file"
+# One line per converted scan, its rms beside its convex hull's.
+[ "$(grep -c ' faces, rms .* % r_eq (convex hull .* %), Hausdorff .* % r_eq (convex hull .* %)' "$tmp/stdout.txt")" -eq 5 ] ||
+  fail "expected 5 lines naming the fit's and the hull's figures: $(cat "$tmp/stdout.txt")"
 ls "$tmp/out"/*.off > /dev/null || fail "no .off written"
 [ -f "$tmp/out/shapes.shapes.json" ] || fail "no shape set"
 [ -f "$tmp/out/index.html" ] || fail "no html page"

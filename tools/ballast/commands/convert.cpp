@@ -117,8 +117,11 @@ int run(Args& args) {
       set.shapes.push_back({stem, r.polyhedron, attributes});
       sources.push_back(file);
       if (!quiet) {
+        // The scan's convex hull beside each figure: the trivial fit the polyhedron should beat.
         std::cout << file << ": " << r.record["faces"].get<int>() << " faces, rms " << r.record["rms_rel"].get<double>() * 100
-                  << " % r_eq, Hausdorff " << r.record["hausdorff_rel"].get<double>() * 100 << " % r_eq";
+                  << " % r_eq (convex hull " << r.record["hull_rms_rel"].get<double>() * 100 << " %), Hausdorff "
+                  << r.record["hausdorff_rel"].get<double>() * 100 << " % r_eq (convex hull "
+                  << r.record["hull_hausdorff_rel"].get<double>() * 100 << " %)";
         for (const auto& w : r.record["warnings"]) std::cout << "; " << w.get<std::string>();
         std::cout << "\n";
       }

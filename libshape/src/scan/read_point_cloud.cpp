@@ -9,7 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <limits>
 #include <memory>
 
 namespace ballast::scan {

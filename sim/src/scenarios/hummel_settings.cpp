@@ -49,6 +49,8 @@ void validate(const HummelSettings& s) {
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) throw InputError("dt_safety: expected a fraction in (0, 1]");
   if (!(s.inertia_floor >= 0.0 && s.inertia_floor <= 1.0))
     throw InputError("inertia_floor: expected a fraction of the starting time step in [0, 1] (0: off)");
+  if (!(s.verlet_margin > 0.0 && s.verlet_margin <= 2.0))
+    throw InputError("verlet_margin: expected a fraction of the smallest r_eq in (0, 2]");
   if (s.record_every < 1) throw InputError("record_every: expected a positive number of steps");
   validate_pair_values(s.rock.kv_N_m3, s.rock.ks_N_m, s.rock.friction_deg, "rock");
   validate_pair_values(s.steel.kv_N_m3, s.steel.ks_N_m, s.steel.friction_deg, "steel");
@@ -103,6 +105,10 @@ config::Schema hummel_schema(HummelSettings& s) {
               "loading: no body may pull the time step below this fraction of the starting step; one that would has its "
               "inertia (not its weight) scaled, momentum kept (0: off)",
               {0.0, 1.0, false, false})
+      .number("verlet_margin", &s.verlet_margin, "1",
+              "broad phase's Verlet margin, a fraction of the smallest r_eq: larger rebuilds the candidate list less often "
+              "and checks more candidates; results do not depend on it",
+              {0.0, 2.0, true, false})
       .integer("record_every", &s.record_every, "steps between curve samples", 1, 1000000)
       .mechanisms(&s.mechanisms, true);
   return c;
@@ -147,6 +153,7 @@ EngineSettings hummel_engine(const HummelSettings& s, double damping) {
   EngineSettings e;
   e.damping = damping;
   e.dt_safety = s.dt_safety;
+  e.verlet_margin_rel = s.verlet_margin;
   return e;
 }
 

@@ -1,11 +1,12 @@
 // The broad phase ("detect contacts"): on random packs its candidate pairs hold every pair a
 // brute-force all-pairs check finds overlapping, after moves below and above the Verlet margin and
 // after bodies are added and removed; contact states follow their pair by body id; the per-body
-// contact lists index the contacts correctly.
+// contact lists index the contacts correctly; the margin changes no result.
 #include <catch2/catch.hpp>
 #include <set>
 
 #include "ballast/sim/stages.h"
+#include "pressed_pack.h"
 #include "sim_fixtures.h"
 
 using namespace ballast;
@@ -221,4 +222,40 @@ TEST_CASE("after bodies are removed and added the list is rebuilt, and contact s
   for (const Contact& c : w.contacts) with_added += added.count(c.id_a) + added.count(c.id_b) > 0;
   CHECK(with_added > 0);
   CHECK(fresh >= with_added);
+}
+
+// The margin decides how often the candidate list is rebuilt and how many pairs it holds, never a
+// result: candidates that do not touch add nothing, and every sum runs over the real contacts in the
+// same order. (The Hummel test relies on it: its margin is 0.5 where scenes use 0.1.)
+TEST_CASE("the Verlet margin changes no result: a pressed pack that breaks runs bit for bit alike at 0.1, 0.5 and 1",
+          "[sim][broad]") {
+  struct Run {
+    std::vector<double> bodies, contacts, ledger;
+    std::vector<std::int64_t> breaks;
+    double dt_s = 0.0;
+    std::size_t candidates = 0;
+  };
+  auto run = [](double margin) {
+    PressedPack pack = pressed_pack();
+    EngineSettings settings = pressing();
+    settings.verlet_margin_rel = margin;
+    Simulation sim(std::move(pack.world), settings);
+    std::vector<BreakEvent> events;
+    sim.insert_before("integrate", weak_crushing(&events));
+    while (sim.world().step < 650) sim.step();
+    return Run{state_of(sim.world()), contact_state_of(sim.world()), ledger_of(sim.world()), break_record(events, 0),
+               sim.world().dt_s, sim.world().contacts.size()};
+  };
+  const Run a = run(0.1);
+  REQUIRE(a.breaks.size() > 10);  // rocks broke: fragments were added and the list rebuilt for them
+  for (double margin : {0.5, 1.0}) {
+    INFO("margin " << margin);
+    const Run b = run(margin);
+    CHECK(b.candidates > a.candidates);  // the lists differed
+    CHECK(b.breaks == a.breaks);
+    CHECK(b.dt_s == a.dt_s);
+    CHECK(first_difference(b.bodies, a.bodies) == -1);
+    CHECK(first_difference(b.contacts, a.contacts) == -1);
+    CHECK(first_difference(b.ledger, a.ledger) == -1);
+  }
 }

@@ -8,6 +8,7 @@
 #include "ballast/sim/crushing.h"
 #include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/sim_error.h"
+#include "pressed_pack.h"
 #include "sim_fixtures.h"
 #include "test_resources.h"
 
@@ -22,59 +23,6 @@ fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("ballast_test_" + name + "_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
-}
-
-// 80 rocks in a box (crowded_pack) pressed by a plate driven down at 3 m/s, crushing on with a weak
-// strength: from about step 400 rocks break under the plate, and the time-step checks after the
-// breaks (their fragments' contacts are stiffer) reduce the step.
-struct PressedPack {
-  World world;
-  int plate = -1;
-};
-
-PressedPack pressed_pack() {
-  PressedPack p;
-  p.world = crowded_pack(5, 4, 4, 0.009, 7);
-  World& w = p.world;
-  double top = -1.0;
-  for (std::size_t i = 0; i < w.bodies.size(); ++i)
-    if (w.bodies[i].dynamic()) top = std::max(top, w.placements[i].bounds.hi.z());
-  // 1 mm inside the side walls (crowded_pack: 8 mm beyond the outer centres), just touching the top.
-  const double hx = 0.5 * (4 * 0.009 + 0.016) - 0.001, hy = 0.5 * (3 * 0.009 + 0.016) - 0.001;
-  const ConvexPolyhedron plate =
-      ConvexPolyhedron::from_halfspaces(std::vector<Plane>{{Vec3::UnitX(), hx},
-                                                           {-Vec3::UnitX(), hx},
-                                                           {Vec3::UnitY(), hy},
-                                                           {-Vec3::UnitY(), hy},
-                                                           {Vec3::UnitZ(), top + 0.01},
-                                                           {-Vec3::UnitZ(), -(top - 0.0002)}});
-  p.plate = w.add(make_body(plate, 1, BodyKind::driven, 0.0));
-  w.bodies[p.plate].v = Vec3(0.0, 0.0, -3.0);
-  return p;
-}
-
-EngineSettings pressing() {
-  EngineSettings s;
-  s.damping = 0.7;
-  s.dt_s = 2.5e-5;
-  return s;
-}
-
-// The crushing stage keeps its break events outside the World: a restarted run makes its own.
-std::unique_ptr<Stage> weak_crushing(std::vector<BreakEvent>* events) {
-  MechanismSettings m;
-  m.set("f0_Pa_m", 5e3);  // a fifteenth of the seed's: the rocks break under the plate
-  return make_crushing(make_crush_settings(m), events);
-}
-
-std::vector<std::int64_t> break_record(const std::vector<BreakEvent>& events, std::int64_t after_step) {
-  std::vector<std::int64_t> r;
-  for (const BreakEvent& e : events)
-    if (e.step >= after_step) {
-      r.insert(r.end(), {e.step, e.parent});
-      r.insert(r.end(), e.fragments.begin(), e.fragments.end());
-    }
-  return r;
 }
 
 // Separation speed of a break's fragments: the sum over their pairs of d|x_i - x_j|/dt (m/s).

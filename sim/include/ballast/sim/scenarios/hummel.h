@@ -66,7 +66,11 @@ struct HummelSettings {
   double dt_safety = 0.5;
   // Loading only: no body may pull the step below this fraction of the step the loading starts with;
   // one that would has its inertia scaled (EngineSettings::inertia_floor; 0: off).
-  double inertia_floor = 0.5;
+  double inertia_floor = 1.0;
+  // The broad phase's Verlet margin, a fraction of the smallest r_eq (EngineSettings::verlet_margin_rel).
+  // Results do not depend on it; after breaks the smallest fragments set it, and the library's 0.1
+  // rebuilt the candidate list every third step of a heavily crushing loading (docs/hummel.md "Speed").
+  double verlet_margin = 0.5;
   int record_every = 20;
 };
 

@@ -40,12 +40,8 @@ inline PressedPack pressed_pack() {
   return p;
 }
 
-inline EngineSettings pressing() {
-  EngineSettings s;
-  s.damping = 0.7;
-  s.dt_s = 2.5e-5;
-  return s;
-}
+// The settling pack's engine (damping 0.7, dt 2.5e-5 s).
+inline EngineSettings pressing() { return settling(); }
 
 // The crushing stage keeps its break events outside the World: a restarted run makes its own.
 inline std::unique_ptr<Stage> weak_crushing(std::vector<BreakEvent>* events) {

@@ -49,7 +49,6 @@ class Neighbours {
     index_ = std::make_unique<Index>(flann::Matrix<float>(xyz_.data(), cloud.size(), 3), flann::KDTreeSingleIndexParams(15));
     index_->buildIndex();
   }
-  size_t size() const { return xyz_.size() / 3; }
   // Row q of `index` and `distance2`: the k nearest to query q (a query in the cloud finds itself first).
   void search(const Cloud& queries, int k, std::vector<size_t>& index, std::vector<float>& distance2) const {
     std::vector<float> q(3 * queries.size());

@@ -5,8 +5,6 @@
 #include "ballast/shape/io/atomic_file.h"
 #include "ballast/shape/io/shape_set.h"
 #include "ballast/sim/checkpoint.h"
-#include "ballast/sim/crushing.h"
-#include "ballast/sim/mechanisms/catalogue.h"
 #include "ballast/sim/sim_error.h"
 #include "pressed_pack.h"
 #include "sim_fixtures.h"

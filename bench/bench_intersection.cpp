@@ -20,7 +20,8 @@ struct Pair {
 ConvexPolyhedron rock(Rng& rng) {
   const int faces = 14 + static_cast<int>(uniform01(rng) * 17);
   const double size = 0.011 + 0.005 * uniform01(rng);  // inradius scale: 22-32 mm rocks
-  const Vec3 axes(1.0, 0.75 + 0.25 * uniform01(rng), 0.55 + 0.3 * uniform01(rng));
+  const double z = uniform01(rng), y = uniform01(rng);  // one draw per statement: arguments have no order
+  const Vec3 axes(1.0, 0.75 + 0.25 * y, 0.55 + 0.3 * z);
   auto p = random_tangent_polyhedron(rng, faces, axes * size);
   return p.transformed(random_rotation(rng).toRotationMatrix(), Vec3::Zero());
 }

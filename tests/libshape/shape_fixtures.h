@@ -43,7 +43,7 @@ inline std::vector<ConvexPolyhedron> random_family(Rng& rng, int count) {
     }
     const double size = 0.01 + 0.03 * uniform01(rng);  // 10..40 mm, like ballast
     ConvexPolyhedron p = random_tangent_polyhedron(rng, faces, axes * size);
-    const Vec3 at(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng));
+    const Vec3 at = uniform01_vec3(rng) - Vec3(0.5, 0.5, 0.0);
     out.push_back(p.transformed(random_rotation(rng).toRotationMatrix(), at));
   }
   return out;

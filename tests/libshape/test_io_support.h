@@ -68,7 +68,10 @@ inline ConvexPolyhedron sample_random_hull(uint64_t seed = 20240611) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-0.015, 0.015);
   std::vector<Vec3> points;
-  for (int i = 0; i < 40; ++i) points.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 40; ++i) {
+    const double z = u(rng), y = u(rng), x = u(rng);  // one statement per draw: a call's arguments have no order
+    points.emplace_back(x, y, z);
+  }
   return ConvexPolyhedron::from_points(points);
 }
 

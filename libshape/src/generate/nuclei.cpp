@@ -19,7 +19,7 @@ Nuclei sample_hard_core_nuclei(Rng& rng, int count, double hard_core_ratio) {
   const double side = out.side;
   if (hard_core_ratio == 0.0) {
     for (int i = 0; i < count; ++i)
-      out.points.emplace_back(side * uniform01(rng), side * uniform01(rng), side * uniform01(rng));
+      out.points.push_back(side * uniform01_vec3(rng));
     return out;
   }
   // Grid cells at least as large as the minimum distance (and about one point each, since the mean
@@ -39,7 +39,7 @@ Nuclei sample_hard_core_nuclei(Rng& rng, int count, double hard_core_ratio) {
       throw GeometryError("hard-core ratio " + io::exact_decimal(hard_core_ratio) + ": placed only " +
                           std::to_string(out.points.size()) + " of " + std::to_string(count) +
                           " nuclei (too close to jamming), expected a smaller ratio");
-    const Vec3 c(side * uniform01(rng), side * uniform01(rng), side * uniform01(rng));
+    const Vec3 c = side * uniform01_vec3(rng);
     const int ci = cell_of(c.x()), cj = cell_of(c.y()), ck = cell_of(c.z());
     // Distinct neighbour cells only: with fewer than 3 cells per axis the offsets wrap onto each other.
     int nn = 0;

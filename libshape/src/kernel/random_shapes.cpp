@@ -12,9 +12,19 @@ double standard_normal(Rng& rng) {
   return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
 }
 
+Vec3 uniform01_vec3(Rng& rng) {
+  const double z = uniform01(rng), y = uniform01(rng), x = uniform01(rng);
+  return Vec3(x, y, z);
+}
+
+Vec3 standard_normal_vec3(Rng& rng) {
+  const double z = standard_normal(rng), y = standard_normal(rng), x = standard_normal(rng);
+  return Vec3(x, y, z);
+}
+
 Vec3 random_unit_vector(Rng& rng) {
   while (true) {
-    const Vec3 g(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    const Vec3 g = standard_normal_vec3(rng);
     const double n = g.norm();
     if (n > 1e-12) return g / n;
   }
@@ -22,7 +32,9 @@ Vec3 random_unit_vector(Rng& rng) {
 
 Quat random_rotation(Rng& rng) {
   while (true) {
-    Quat q(standard_normal(rng), standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    // Drawn z, y, x, w (Eigen's constructor takes w, x, y, z).
+    const double z = standard_normal(rng), y = standard_normal(rng), x = standard_normal(rng), w = standard_normal(rng);
+    Quat q(w, x, y, z);
     const double n = q.norm();
     if (n > 1e-12) {
       q.coeffs() /= n;

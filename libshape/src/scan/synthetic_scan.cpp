@@ -141,8 +141,7 @@ SyntheticScan scan_local(Rng& rng, const ConvexPolyhedron& local, const Vec3& se
   SyntheticScan out;
   out.spec = spec;
   const Mat3 rotation = random_rotation(rng).toRotationMatrix();
-  const Vec3 offset(spec.r_eq_m * (4 * uniform01(rng) - 2), spec.r_eq_m * (4 * uniform01(rng) - 2),
-                    spec.r_eq_m * (4 * uniform01(rng) - 2));
+  const Vec3 offset = spec.r_eq_m * (4 * uniform01_vec3(rng) - Vec3::Constant(2));
 
   // Scanner-like triangulation: directions of a geodesic sphere stretched by the semi-axes (so the
   // triangles are of similar size on flat and elongated rocks), projected from the centroid.
@@ -220,7 +219,7 @@ SyntheticScan scan_local(Rng& rng, const ConvexPolyhedron& local, const Vec3& se
   // Noise (isotropic Gaussian per vertex), then the rigid placement.
   const double sigma = spec.noise_rel * spec.r_eq_m;
   for (Vec3& v : mesh.vertices) {
-    const Vec3 g(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    const Vec3 g = standard_normal_vec3(rng);
     v = rotation * (v + sigma * g) + offset;
   }
   // Compact away vertices no triangle uses (after holes).
@@ -301,7 +300,7 @@ TriangleMesh sample_point_cloud(const TriangleMesh& mesh, int points, Rng& rng, 
     const double r1 = std::sqrt(uniform01(rng)), r2 = uniform01(rng);
     const Triangle& f = mesh.triangles[t];
     Vec3 x = (1 - r1) * mesh.vertices[f[0]] + r1 * (1 - r2) * mesh.vertices[f[1]] + r1 * r2 * mesh.vertices[f[2]];
-    if (noise_abs > 0) x += noise_abs * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    if (noise_abs > 0) x += noise_abs * standard_normal_vec3(rng);
     cloud.vertices.push_back(x);
   }
   return cloud;

@@ -20,7 +20,7 @@ TEST_CASE("a cut's two parts add up to the original", "[kernel][cut]") {
   int both = 0;
   for (const auto& p : random_family(rng, 300)) {
     const Vec3 n = random_unit_vector(rng);
-    const Vec3 through = p.centroid() + 0.3 * p.r_eq() * Vec3(uniform01(rng) - 0.5, uniform01(rng) - 0.5, uniform01(rng) - 0.5);
+    const Vec3 through = p.centroid() + 0.3 * p.r_eq() * (uniform01_vec3(rng) - Vec3::Constant(0.5));
     auto [below, above] = p.cut({n, n.dot(through)});
     REQUIRE((below || above));
     if (!below || !above) continue;
@@ -139,7 +139,7 @@ TEST_CASE("intersection is symmetric, inside both parents, and matches Monte Car
     const int N = 20000;
     int inside = 0;
     for (int k = 0; k < N; ++k) {
-      const Vec3 x = box.lo + box.size().cwiseProduct(Vec3(uniform01(rng), uniform01(rng), uniform01(rng)));
+      const Vec3 x = box.lo + box.size().cwiseProduct(uniform01_vec3(rng));
       inside += A.max_plane_distance(x) <= 0 && B.max_plane_distance(x) <= 0;
     }
     const double boxv = box.size().prod();

@@ -243,9 +243,17 @@ TEST_CASE("convert: a point cloud with 5 % outliers", "[convert]") {
   xyz << "# x y z\n";
   const double r_eq = s.truth.r_eq();
   const size_t n = s.mesh.vertices.size();
+  // An outlier: a random vertex thrown 0.12-0.52 r_eq in a random direction (one draw per statement:
+  // the operands of + and * have no order).
+  auto outlier = [&](Rng& r) {
+    const size_t at = static_cast<size_t>(uniform01(r) * n);
+    const Vec3 direction = random_unit_vector(r);
+    const double length = 0.4 * r_eq * (0.3 + uniform01(r));
+    return Vec3(s.mesh.vertices[at] + length * direction);
+  };
   for (const Vec3& v : s.mesh.vertices) xyz << v.x() << ' ' << v.y() << ' ' << v.z() << "\n";
   for (size_t i = 0; i < n / 20; ++i) {
-    const Vec3 v = s.mesh.vertices[static_cast<size_t>(uniform01(rng) * n)] + 0.4 * r_eq * random_unit_vector(rng) * (0.3 + uniform01(rng));
+    const Vec3 v = outlier(rng);
     xyz << v.x() << ' ' << v.y() << ' ' << v.z() << "\n";
   }
   dir.write("cloud.xyz", xyz.str());
@@ -256,8 +264,7 @@ TEST_CASE("convert: a point cloud with 5 % outliers", "[convert]") {
   {
     Rng again(5);
     for (size_t i = 0; i < n / 20; ++i) {
-      const Vec3 v = s.mesh.vertices[static_cast<size_t>(uniform01(again) * n)] +
-                     0.4 * r_eq * random_unit_vector(again) * (0.3 + uniform01(again));
+      const Vec3 v = outlier(again);
       far += scan::distance_to_boundary(s.truth, v) > 0.2 * r_eq ? 1 : 0;
     }
   }

@@ -145,7 +145,7 @@ TEST_CASE("convert: the default refines a rock that the 15 degree segmentation u
   REQUIRE(truth.num_faces() == 30);
   scan::TriangleMesh mesh = test::exact_scan(truth, 6);
   Rng rng(28);
-  for (Vec3& v : mesh.vertices) v += 1e-3 * truth.r_eq() * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+  for (Vec3& v : mesh.vertices) v += 1e-3 * truth.r_eq() * standard_normal_vec3(rng);
   test::TempDir dir;
   const std::string path = dir.file("prism.stl");
   scan::write_binary_stl(mesh, path);

@@ -58,8 +58,10 @@ pcl::PointCloud<Point> random_cloud(unsigned seed, std::uint32_t width, std::uin
   std::uniform_real_distribution<float> decade(-6.0f, 3.0f);
   pcl::PointCloud<Point> cloud(width, height);
   for (auto& p : cloud.points) {
-    p.x = u(rng) * std::pow(10.0f, decade(rng));
-    p.y = u(rng) * std::pow(10.0f, decade(rng));
+    // One draw per statement: the operands of * have no order.
+    const float mx = u(rng), ex = decade(rng), my = u(rng), ey = decade(rng);
+    p.x = mx * std::pow(10.0f, ex);
+    p.y = my * std::pow(10.0f, ey);
     p.z = u(rng);
     if (pick(rng) < nan_fraction) p.y = std::numeric_limits<float>::quiet_NaN();
   }

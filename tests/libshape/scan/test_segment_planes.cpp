@@ -94,7 +94,7 @@ TEST_CASE("segment_planes: the noise estimate follows the surface noise", "[conv
     scan::TriangleMesh mesh = test::exact_scan(box, 20);
     Rng rng(5);
     const double sigma = (k + 1) * 1e-3 * box.r_eq();
-    for (Vec3& v : mesh.vertices) v += sigma * Vec3(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    for (Vec3& v : mesh.vertices) v += sigma * standard_normal_vec3(rng);
     const scan::Segmentation seg = test::segment(mesh, box.r_eq());
     CHECK(seg.regions.size() == 6);
     estimate[k] = seg.noise / (sigma / std::sqrt(2.0));

@@ -150,7 +150,7 @@ TEST_CASE("sieve size: boxes, cubes, prisms and split fragments are exact in any
     for (const Case& c : cases) {
       INFO(c.name << ", turn " << turn);
       const Mat3 rotation = random_rotation(rng).toRotationMatrix();
-      const Vec3 at(uniform01(rng) - 0.5, uniform01(rng) - 0.5, 2 * uniform01(rng));
+      const Vec3 at = uniform01_vec3(rng).cwiseProduct(Vec3(1, 1, 2)) - Vec3(0.5, 0.5, 0.0);
       const double scale = std::pow(10.0, 4 * uniform01(rng) - 2);  // 1/100 to 100 times
       const ConvexPolyhedron moved = c.shape.transformed(rotation, at).scaled(Vec3::Constant(scale));
       const SieveBox got = minimal_width_box(moved);

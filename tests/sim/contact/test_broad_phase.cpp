@@ -28,7 +28,7 @@ World scattered_pack(std::uint64_t seed) {
   add_facets(w, square_facets(Vec3::Zero(), Vec3::UnitZ(), 0.2), rock);
   Rng rng(seed);
   auto random_point = [&](double lo_z) {
-    return Vec3(0.08 * (uniform01(rng) - 0.5), 0.08 * (uniform01(rng) - 0.5), lo_z + 0.08 * uniform01(rng));
+    return Vec3(0.08 * (uniform01_vec3(rng) - Vec3(0.5, 0.5, 0.0)) + Vec3(0, 0, lo_z));
   };
   for (int k = 0; k < 150; ++k) {
     const double size = (k % 30 == 0 ? 4.0 : 1.0) * (0.003 + 0.004 * uniform01(rng));
@@ -193,7 +193,7 @@ TEST_CASE("after bodies are removed and added the list is rebuilt, and contact s
   std::set<std::int64_t> added;
   for (int a = 0; a < 8; ++a) {
     const auto p = random_tangent_polyhedron(rng, 12, Vec3(0.005, 0.004, 0.003));
-    const Vec3 at(0.06 * (uniform01(rng) - 0.5), 0.06 * (uniform01(rng) - 0.5), 0.01 + 0.06 * uniform01(rng));
+    const Vec3 at = 0.06 * (uniform01_vec3(rng) - Vec3(0.5, 0.5, 0.0)) + Vec3(0, 0, 0.01);
     added.insert(w.bodies[add_rock(w, p.translated(at))].id);
   }
   run_broad_phase(sim);

@@ -7,8 +7,9 @@
 #
 #   bash scripts/fuzz.sh [SECONDS]          all targets
 #   BALLAST_FUZZ_TARGETS="stl pcd" bash scripts/fuzz.sh 600
-#   bash scripts/fuzz.sh --build-only       configure and build build-fuzz/ (the sanitizer test suite
-#                                           runs there too: scripts/test-all.sh --sanitize)
+#   bash scripts/fuzz.sh --build-only       configure build-fuzz/ and build the targets and the ballast
+#                                           executable the seeds are made with (the sanitizer test suite
+#                                           has its own build without coverage: scripts/test-all.sh --sanitize)
 #   BALLAST_FUZZ_NO_BUILD=1 bash scripts/fuzz.sh 600   run the targets already built
 #   BALLAST_FUZZ_SEED=1 bash scripts/fuzz.sh 20         libFuzzer's random seed fixed (CI: the same mutations every run)
 # The corpus grows in build-fuzz/fuzz/corpus/<target>/ and is reused by later runs.
@@ -32,7 +33,7 @@ done
 # Benchmarks are not needed here; RelWithDebInfo keeps the sanitizers' reports readable.
 [ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DBALLAST_SANITIZE=ON -DBALLAST_FUZZ=ON -DBALLAST_BENCHMARKS=OFF > /dev/null
-[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || cmake --build "$build" -j "$jobs"
+[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || cmake --build "$build" -j "$jobs" --target fuzz_targets ballast
 [ $build_only -eq 1 ] && exit 0
 
 work=$build/fuzz

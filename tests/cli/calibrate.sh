@@ -9,6 +9,7 @@
 . "$(dirname "$0")/lib/preamble.sh"
 . "$src/tests/cli/lib/expect_bad.sh"
 . "$src/tests/cli/lib/resources.sh"
+. "$src/tests/cli/lib/mpi.sh"
 
 cat > "$tmp/truth.toml" <<'EOF'
 [hummel]
@@ -109,8 +110,7 @@ expect_bad "a journal of an earlier campaign" calibrate "$tmp/rec/lab_8kN.csv" -
 
 # MPI: two ranks give the same numbers.
 if need_program mpirun openmpi-bin mpirun; then
-  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
-    mpirun -np 2 "$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/m" > "$tmp/m.log" 2>&1 ||
+  mpirun_2 "$ballast" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/calib.toml" --out "$tmp/m" > "$tmp/m.log" 2>&1 ||
     fail "mpirun: $(tail -n 5 "$tmp/m.log")"
   grep -q 'on 2 MPI ranks' "$tmp/m.log" || fail "mpirun did not spread the runs: $(head -n 2 "$tmp/m.log")"
   same "$tmp/c/calibration.json" "$tmp/m/calibration.json" || fail "mpirun -np 2 differs from the serial campaign"

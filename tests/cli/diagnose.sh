@@ -12,6 +12,7 @@
 . "$(dirname "$0")/lib/preamble.sh"
 . "$src/tests/cli/lib/expect_bad.sh"
 . "$src/tests/cli/lib/resources.sh"
+. "$src/tests/cli/lib/mpi.sh"
 
 make_case() {  # NAME EXTRA_TRUTH_LINE
   mkdir -p "$tmp/$1"
@@ -89,8 +90,7 @@ fi
 
 # MPI: the control again on two ranks (its packs are cached), the same numbers.
 if need_program mpirun openmpi-bin mpirun; then
-  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
-    mpirun -np 2 "$ballast" diagnose --config "$tmp/control/calib.toml" --out "$tmp/control/mpi" \
+  mpirun_2 "$ballast" diagnose --config "$tmp/control/calib.toml" --out "$tmp/control/mpi" \
     --candidates frame_compliance,contact_plasticity --refits 1 > "$tmp/mpi.log" 2>&1 || fail "mpirun diagnose: $(tail -n 5 "$tmp/mpi.log")"
   python3 - "$tmp/control/dg/diagnosis.json" "$tmp/control/mpi/diagnosis.json" <<'EOT' || fail "mpirun -np 2 diagnose differs from the serial one (above)"
 import json, sys

@@ -9,7 +9,11 @@ foreach(lib shape sim)
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endforeach()
+# The coverage counters and comparison tracing slow the libraries several times over, so the sanitizer
+# test suite builds without them, in its own folder (scripts/test-all.sh --sanitize: build-asan/);
+# scripts/fuzz.sh builds here only the targets (`fuzz_targets`) and the ballast executable for the seeds.
 file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp)
+add_custom_target(fuzz_targets)
 foreach(src ${FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -21,4 +25,5 @@ foreach(src ${FUZZ_SOURCES})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  add_dependencies(fuzz_targets ${name})
 endforeach()

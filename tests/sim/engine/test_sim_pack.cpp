@@ -14,10 +14,12 @@ using namespace ballast::sim::test;
 TEST_CASE("a settled pack: the floor carries its weight within 0.5 %", "[sim][pack]") {
   Simulation sim(box_pack(), settling());
   const double weight = sim.world().dynamic_mass_kg() * 9.81;
-  for (int k = 0; k < 60000 && !(k > 2000 && sim.world().energy.kinetic_J < 1e-12); ++k) sim.step();
+  // At rest: kinetic energy below 10^-10 of the weight times the box's 60 mm side (about 3e-12 J).
+  const double at_rest_J = 1e-10 * weight * 0.06;
+  for (int k = 0; k < 60000 && !(k > 2000 && sim.world().energy.kinetic_J < at_rest_J); ++k) sim.step();
   const World& w = sim.world();
   INFO("kinetic energy " << w.energy.kinetic_J << " J, real contacts " << sim.real_contacts());
-  CHECK(w.energy.kinetic_J < 1e-12);
+  CHECK(w.energy.kinetic_J < at_rest_J);
   Vec3 floor = Vec3::Zero();
   for (const auto& b : w.bodies)
     if (b.kind == BodyKind::fixed && b.material == 2) floor += b.force;

@@ -27,13 +27,11 @@ case "${1:-}" in
   *) seconds=$1 ;;
 esac
 
-for tool in clang-14 clang++-14; do
-  command -v $tool > /dev/null || { echo "fuzz.sh: $tool not found: run scripts/setup.sh (Debian packages clang-14, libclang-rt-14-dev)" >&2; exit 1; }
-done
-# Benchmarks are not needed here; RelWithDebInfo keeps the sanitizers' reports readable.
-[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DBALLAST_SANITIZE=ON -DBALLAST_FUZZ=ON -DBALLAST_BENCHMARKS=OFF > /dev/null
-[ -n "${BALLAST_FUZZ_NO_BUILD:-}" ] || cmake --build "$build" -j "$jobs" --target fuzz_targets ballast
+. "$root/scripts/lib/clang_build.sh"
+if [ -z "${BALLAST_FUZZ_NO_BUILD:-}" ]; then
+  configure_clang_build "$build" ON
+  cmake --build "$build" -j "$jobs" --target fuzz_targets ballast
+fi
 [ $build_only -eq 1 ] && exit 0
 
 work=$build/fuzz

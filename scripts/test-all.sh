@@ -8,12 +8,9 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bash "$root/scripts/setup.sh"
 if [ "${1:-}" = "--sanitize" ]; then
-  for tool in clang-14 clang++-14; do
-    command -v $tool > /dev/null || { echo "test-all.sh: $tool not found (Debian packages clang-14, libclang-rt-14-dev: scripts/setup.sh)" >&2; exit 1; }
-  done
+  . "$root/scripts/lib/clang_build.sh"
   build=${BALLAST_ASAN_BUILD:-$root/build-asan}
-  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DBALLAST_SANITIZE=ON -DBALLAST_FUZZ=OFF -DBALLAST_BENCHMARKS=OFF > /dev/null
+  configure_clang_build "$build" OFF
   cmake --build "$build" -j "${BALLAST_JOBS:-$(nproc)}"
   cd "$build"
   # halt_on_error: the first report ends the process with a failure; leaks are reports too.

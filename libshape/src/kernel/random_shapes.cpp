@@ -32,9 +32,10 @@ Vec3 random_unit_vector(Rng& rng) {
 
 Quat random_rotation(Rng& rng) {
   while (true) {
-    // Drawn z, y, x, w (Eigen's constructor takes w, x, y, z).
-    const double z = standard_normal(rng), y = standard_normal(rng), x = standard_normal(rng), w = standard_normal(rng);
-    Quat q(w, x, y, z);
+    // Drawn z, y, x, then w (Eigen's constructor takes w, x, y, z).
+    const Vec3 v = standard_normal_vec3(rng);
+    const double w = standard_normal(rng);
+    Quat q(w, v.x(), v.y(), v.z());
     const double n = q.norm();
     if (n > 1e-12) {
       q.coeffs() /= n;

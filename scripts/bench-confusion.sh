@@ -50,11 +50,14 @@ hidden() {  # case magnitude -> lines
     contact_plasticity:b) printf 'normal_law = "elastoplastic"\nunloading_stiffness_ratio = 3\n' ;;
     rolling_resistance:a) printf 'rolling_law = "elastic-plastic"\nrolling_friction = 0.3\n' ;;
     rolling_resistance:b) printf 'rolling_law = "elastic-plastic"\nrolling_friction = 0.1\n' ;;
+    rate_dependence:a) printf 'normal_law = "viscoelastic"\ncreep_fraction = 0.6\n' ;;
+    rate_dependence:b) printf 'normal_law = "viscoelastic"\ncreep_fraction = 0.3\n' ;;
     control_none:*) ;;
     control_shifted:*) ;;
   esac
 }
-cases="frame_compliance wall_friction weibull_strength size_effect contact_plasticity rolling_resistance control_none control_shifted"
+# rate_dependence comes last: a case's packing seeds follow its place in this list.
+cases="frame_compliance wall_friction weibull_strength size_effect contact_plasticity rolling_resistance control_none control_shifted rate_dependence"
 run_cases=${CASES:-$cases}
 for c in $run_cases; do
   case " $cases " in *" $c "*) ;; *) echo "bench-confusion.sh: unknown case '$c' in CASES (expected some of: $cases)" >&2; exit 2 ;; esac

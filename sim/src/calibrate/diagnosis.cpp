@@ -29,6 +29,10 @@ std::vector<Candidate> hummel_candidates() {
        {{"normal_law", "elastoplastic"}}, {"unloading_stiffness_ratio", 1.0, 20.0, true}, 4.0, 1.0, ""},
       {"rolling_resistance", "a rolling torque capped at mu_r r F_n at every contact",
        {{"rolling_law", "elastic-plastic"}}, {"rolling_friction", 0.005, 0.5, true}, 0.1, 0.005, ""},
+      {"rate_dependence",
+       "viscoelastic contacts (a standard linear solid on the overlap volume) relaxing with creep_time_s laboratory "
+       "seconds: the slower the press, the softer the sample",
+       {{"normal_law", "viscoelastic"}}, {"creep_fraction", 0.0, 0.9, false}, 0.4, 0.0, ""},
   };
 }
 

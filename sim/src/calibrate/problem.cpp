@@ -62,6 +62,7 @@ std::string CalibrationProblem::pack_fingerprint() const {
   HummelSettings s = settings;
   s.peak_forces_N = {1.0};
   nlohmann::json j = {{"settings", hummel_schema(s).echo()}, {"rock_count", rock_count}, {"shapes_file", shapes_file}};
+  j["settings"].erase("lab_speed_m_s");  // the pack is filled before any clock matters
   return fnv1a_hex(j.dump());
 }
 
@@ -278,6 +279,27 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
     re["displacement_noise_m"] = r.recording.displacement_noise_m;
     echo["recordings"].push_back(re);
     p.recordings.push_back(std::move(r));
+  }
+  // The laboratory's crosshead speed, the clock of rate-dependent laws: as configured, else the median
+  // of the recordings' loading speeds (time columns), else the default.
+  nlohmann::json& le = echo["lab_speed"];
+  if (p.settings.lab_speed_m_s) {
+    le = {{"lab_speed_m_s", *p.settings.lab_speed_m_s}, {"from", "[scenario] lab_speed_m_s"}};
+  } else {
+    std::vector<double> speeds;
+    for (const auto& r : p.recordings)
+      if (const auto v = loading_speed_m_s(r.recording)) speeds.push_back(*v);
+    if (!speeds.empty()) {
+      std::vector<double> sorted = speeds;
+      std::sort(sorted.begin(), sorted.end());
+      const size_t m = sorted.size();
+      p.settings.lab_speed_m_s = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+      le = {{"lab_speed_m_s", *p.settings.lab_speed_m_s},
+            {"from", "the median of the recordings' loading speeds (time columns: displacement over time from the first sample to the peak)"},
+            {"per_recording_m_s", speeds}};
+    } else {
+      le = {{"lab_speed_m_s", p.settings.lab_speed()}, {"from", "the default (no recording has a time column)"}};
+    }
   }
   HummelSettings s = p.settings;
   s.peak_forces_N = p.peaks_N();

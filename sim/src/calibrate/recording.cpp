@@ -268,6 +268,14 @@ Recording read_recording(const std::string& path) {
   return r;
 }
 
+std::optional<double> loading_speed_m_s(const Recording& r) {
+  if (r.samples.empty() || r.peak_index >= r.samples.size()) return std::nullopt;
+  const RecordedSample &a = r.samples.front(), &b = r.samples[r.peak_index];
+  const double dt = b.time_s - a.time_s, dd = b.displacement_m - a.displacement_m;
+  if (!(std::isfinite(dt) && dt > 0.0 && dd > 0.0)) return std::nullopt;
+  return dd / dt;
+}
+
 RecordedPsd read_recording_psd(const std::string& path) {
   const auto lines = data_lines(path);
   if (lines.empty()) throw InputError(path + ": no header row (expected 'sieve [mm],passing before [%],passing after [%]')");

@@ -137,7 +137,7 @@ class VolumetricLaw final : public Stage {
     const ContactModel& model = w.contact_model;
     const Vec3 p = ov.centroid;
     ContactState& s = c.state;
-    const NormalOutput normal = model.normal->force({ov.volume, law.kv_N_m3}, s.law_state.data() + model.normal_slot);
+    const NormalOutput normal = model.normal->force({ov.volume, law.kv_N_m3, dt * w.lab_time_per_s}, s.law_state.data() + model.normal_slot);
     const double fn = normal.force_N;
 
     // Relative velocity of b's material to a's at the contact point, over the last step.
@@ -181,6 +181,11 @@ class VolumetricLaw final : public Stage {
       } else {
         s.normal_energy_J += work;
       }
+    }
+    if (plastic && normal.released_fraction > 0.0) {  // a viscous law's relaxation at constant overlap
+      const double lost = normal.released_fraction * std::max(0.0, s.normal_energy_J);
+      *plastic += lost;
+      s.normal_energy_J -= lost;
     }
     if (model.rolling) {
       RollingInput in;

@@ -44,6 +44,8 @@ void ControlProgram::validate() const {
   if (!(frame_stiffness_N_m >= 0.0 && std::isfinite(frame_stiffness_N_m)))
     throw InputError("frame_stiffness_N_m: expected a non-negative stiffness in N/m (0: rigid frame)");
   if (!(release_speed_factor >= 1.0)) throw InputError("plate program: release speed factor must be at least 1");
+  if (!(lab_speed_m_s >= 0.0 && std::isfinite(lab_speed_m_s)))
+    throw InputError("lab_speed_m_s: expected a non-negative crosshead speed in m/s (0: none)");
 }
 
 PlateController::PlateController(ControlProgram program) : program_(std::move(program)) { program_.validate(); }

@@ -15,6 +15,7 @@ MechanismCatalogue build() {
   MechanismCatalogue c;
   c.normal_laws.push_back(elastic_normal_law());
   c.normal_laws.push_back(elastoplastic_normal_law());
+  c.normal_laws.push_back(viscoelastic_normal_law());
   c.rolling_laws.push_back({"none", "no rolling resistance (the default: polyhedra resist rolling by their shape)", {},
                             [](const ParamValues&) { return std::shared_ptr<const RollingLaw>(); }});
   c.rolling_laws.push_back(elastic_plastic_rolling_law());

@@ -8,6 +8,7 @@ namespace ballast::sim {
 
 MechanismEntry<NormalLaw> elastic_normal_law();
 MechanismEntry<NormalLaw> elastoplastic_normal_law();
+MechanismEntry<NormalLaw> viscoelastic_normal_law();
 MechanismEntry<RollingLaw> elastic_plastic_rolling_law();
 MechanismEntry<StrengthLaw> seed_strength_law();
 MechanismEntry<StrengthLaw> weibull_strength_law();

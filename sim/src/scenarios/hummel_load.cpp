@@ -33,6 +33,7 @@ namespace {
 ControlProgram program_for(const HummelSettings& s, double peak) {
   ControlProgram program = ControlProgram::to_peak(peak, s.plate_speed_m_s, s.hold_s, s.cycles, s.cycle_low_fraction, s.unload_speed_m_s);
   program.frame_stiffness_N_m = s.frame_stiffness_N_m;
+  program.lab_speed_m_s = s.lab_speed();
   return program;
 }
 

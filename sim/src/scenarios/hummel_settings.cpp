@@ -46,6 +46,8 @@ void validate(const HummelSettings& s) {
     throw InputError("cycle_low_fraction: expected a fraction of the peak from 0 to below 1");
   if (!(s.frame_stiffness_N_m >= 0.0 && std::isfinite(s.frame_stiffness_N_m)))
     throw InputError("frame_stiffness_N_m: expected a non-negative stiffness in N/m (0: rigid frame)");
+  if (s.lab_speed_m_s && !(*s.lab_speed_m_s > 0.0 && std::isfinite(*s.lab_speed_m_s)))
+    throw InputError("lab_speed_m_s: expected a positive crosshead speed in m/s");
   if (!(s.dt_safety > 0.0 && s.dt_safety <= 1.0)) throw InputError("dt_safety: expected a fraction in (0, 1]");
   if (!(s.inertia_floor >= 0.0 && s.inertia_floor <= 1.0))
     throw InputError("inertia_floor: expected a fraction of the starting time step in [0, 1] (0: off)");
@@ -88,6 +90,10 @@ config::Schema hummel_schema(HummelSettings& s) {
       .number("cycle_low_fraction", &s.cycle_low_fraction, "1", "cycles unload to this fraction of the peak", Range::fraction())
       .number("frame_stiffness_N_m", &s.frame_stiffness_N_m, "N/m",
               "press frame and platen stiffness in series with the plate (0: rigid); crosshead = plate + F / k", nonneg)
+      .optional_number("lab_speed_m_s", &s.lab_speed_m_s, "m/s",
+                       "the laboratory's crosshead speed the test stands for, the clock of rate-dependent laws (unset: 2 mm/min; "
+                       "calibrate: measured from the recordings' time column)",
+                       pos)
       .number("rock_density_kg_m3", &s.rock.density_kg_m3, "kg/m^3", "rock density", pos)
       .number("rock_kv_N_m3", &s.rock.kv_N_m3, "N/m^3", "rock's volumetric stiffness (pairs combine in series)", pos)
       .number("rock_ks_N_m", &s.rock.ks_N_m, "N/m", "rock's shear stiffness (in series)", nonneg)
@@ -143,7 +149,11 @@ nlohmann::json to_json(const HummelSettings& s) {
                     {"dt_grow_margin", e.dt_grow_margin}};
   j["press"] = {{"program", "load to each peak at plate_speed_m_s, hold hold_s, cycles unload-reload cycles, unload to zero force"},
                 {"frame", s.frame_stiffness_N_m > 0.0 ? "a spring frame_stiffness_N_m between crosshead and plate; crosshead = plate + F / k"
-                                                      : "rigid: crosshead travel = plate travel"}};
+                                                      : "rigid: crosshead travel = plate travel"},
+                {"lab_speed_m_s", s.lab_speed()},
+                {"lab_clock", std::string(s.lab_speed_m_s ? "lab_speed_m_s as given" : "lab_speed_m_s unset: the default 2 mm/min") +
+                                  "; rate-dependent laws run on the laboratory's clock, plate_speed_m_s / lab_speed_m_s (unloading: "
+                                  "unload_speed_m_s / lab_speed_m_s) laboratory seconds per simulated second"}};
   j["sieve_size"] = "intermediate side of the minimal-width box (as the generator)";
   j["sieve_series_mm"] = standard_sieves_mm();
   return j;

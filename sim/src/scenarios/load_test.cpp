@@ -71,7 +71,8 @@ bool LoadTest::iterate() {
   const auto t0 = std::chrono::steady_clock::now();
   Simulation& sim = *sim_;
   const auto n_events = [&] { return events_ ? events_->size() : std::size_t{0}; };
-  auto record = [&](const CurveSample& s) {
+  auto record = [&](CurveSample s) {
+    s.lab_time_s = lab_time_s_;
     r_.curve.push_back(s);
     bool stop = false;
     for (RunObserver* ob : observers_) {
@@ -135,7 +136,11 @@ bool LoadTest::iterate() {
   if (k_ % o_.record_every == 0 && record({w.time_s, d, ctl_.crosshead_m(d, f), f, ctl_.phase(), static_cast<int>(n_events())}))
     return finish(true);
   const std::size_t seen = n_events();
+  // Rate-dependent laws run on the laboratory's clock for the segment the controller is in.
+  sim.world().lab_time_per_s = ctl_.lab_time_per_s();
+  const double t_before = sim.world().time_s;
   sim.step();
+  lab_time_s_ += (sim.world().time_s - t_before) * sim.world().lab_time_per_s;
   ++k_;
   // The frame spring needs the sample's stiffness on the plate: patches are measured on check steps.
   if (ctl_.program().frame_stiffness_N_m > 0.0 && sim.estimate_areas) {

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "ballast/sim/calibrate/features.h"
+#include "ballast/sim/calibrate/problem.h"
 #include "ballast/sim/calibrate/recording.h"
 #include "ballast/sim/sim_error.h"
 
@@ -95,6 +96,35 @@ TEST_CASE("a phase column decides loading and unloading", "[sim][calibrate]") {
   CHECK_FALSE(r.samples[20].unloading);
   CHECK(r.samples[21].unloading);
   CHECK(std::isnan(r.samples[0].time_s));
+}
+
+TEST_CASE("the press's loading speed from the time column: displacement over time to the peak, none without time",
+          "[sim][calibrate]") {
+  // test_curve: 10 mm in 6 s to the peak; in ms and cm the same speed.
+  const auto r = read_recording(write("speed.csv", test_curve(',', false, "time [s],displacement [mm],force [kN]")));
+  REQUIRE(loading_speed_m_s(r).has_value());
+  CHECK(*loading_speed_m_s(r) == Approx(0.010 / 6.0));
+  const auto ms = read_recording(write("speed_ms.csv", test_curve(',', false, "time [ms],stroke [cm],force [N]")));
+  CHECK(*loading_speed_m_s(ms) == Approx(0.1 / 6e-3));
+  std::string s = "displacement [mm],force [kN]\n";
+  for (int i = 0; i <= 20; ++i) s += std::to_string(0.5 * i) + "," + std::to_string(0.5 * i) + "\n";
+  for (int i = 1; i <= 10; ++i) s += std::to_string(10.0 - 0.2 * i) + "," + std::to_string(10.0 - i) + "\n";
+  CHECK_FALSE(loading_speed_m_s(read_recording(write("no_time.csv", s))).has_value());
+}
+
+TEST_CASE("calibrate takes the laboratory's speed from the recordings' time columns unless [scenario] sets it", "[sim][calibrate]") {
+  // Two recordings: 10 mm and 5 mm in 6 s to the peak.
+  const std::string a = write("lab_a.csv", test_curve(',', false, "time [s],displacement [mm],force [kN]"));
+  const std::string b = write("lab_b.csv", test_curve(',', false, "time [s],displacement [mm],force [kN]", 10.0, 5.0));
+  const std::string head = "[calibration]\nseeds = [1]\nscatter_seeds = [2, 3]\nrock_count = 20\n";
+  const std::string params = "[[parameter]]\nkey = \"rock_kv_N_m3\"\nmin = 2e10\nmax = 6e11\nscale = \"log\"\n";
+  const CalibrationProblem measured = read_calibration(write("c1.toml", head + "[scenario]\n" + params), {a, b});
+  REQUIRE(measured.settings.lab_speed_m_s.has_value());
+  CHECK(*measured.settings.lab_speed_m_s == Approx(0.5 * (0.010 / 6.0 + 0.005 / 6.0)));  // the median of two
+  CHECK(measured.config_echo["lab_speed"]["per_recording_m_s"].size() == 2);
+  const CalibrationProblem given = read_calibration(write("c2.toml", head + "[scenario]\nlab_speed_m_s = 1e-4\n" + params), {a, b});
+  CHECK(*given.settings.lab_speed_m_s == 1e-4);
+  CHECK(given.config_echo["lab_speed"]["from"] == "[scenario] lab_speed_m_s");
 }
 
 TEST_CASE("a recording in tension (negative forces and travel) is flipped to compression positive", "[sim][calibrate]") {

@@ -81,6 +81,29 @@ TEST_CASE("hold at a force: the servo keeps it, then unloads", "[sim][control]")
   CHECK(t1 - t0 == Approx(0.02).margin(0.001));
 }
 
+TEST_CASE("the laboratory's clock: each segment runs its speed over the laboratory's, a hold its loading speed's", "[sim][control]") {
+  const double kv = 1e10, peak = 2000.0, lab = 1e-5;  // loading at 0.01 m/s, unloading at 0.03, hold 0.02 s
+  ControlProgram program = ControlProgram::to_peak(peak, 0.01, 0.02, 0, 0.1, 0.03);
+  CHECK(PlateController(program).lab_time_per_s() == 1.0);  // no laboratory speed: the simulation's clock
+  program.lab_speed_m_s = lab;
+  Press p = press(kv);
+  const LoadTestResult r = run(p, program);
+  // Between samples the laboratory's clock advances (speed / lab speed) x the simulated time: 1000
+  // while loading and holding, 3000 while unloading (a sample's phase is the one its step ran in).
+  int checked[3] = {0, 0, 0};
+  for (size_t k = 1; k < r.curve.size(); ++k) {
+    const CurveSample &a = r.curve[k - 1], &b = r.curve[k];
+    if (a.phase != b.phase) continue;
+    const double ratio = b.phase == Phase::unload ? 3000.0 : 1000.0;
+    CHECK(b.lab_time_s - a.lab_time_s == Approx(ratio * (b.time_s - a.time_s)).epsilon(1e-9));
+    ++checked[static_cast<int>(b.phase)];
+  }
+  for (int n : checked) CHECK(n > 3);
+  ControlProgram bad = program;
+  bad.lab_speed_m_s = -1.0;
+  CHECK_THROWS_AS(PlateController(bad), InputError);
+}
+
 TEST_CASE("load-unload cycles between a low and the peak force, then unload to zero", "[sim][control]") {
   const double kv = 1e10, peak = 2000.0;
   Press p = press(kv);

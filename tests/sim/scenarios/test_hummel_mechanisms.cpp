@@ -93,3 +93,36 @@ TEST_CASE("Hummel: a rock-steel friction distinct from the rock's changes the cu
   CHECK(to_json(s)["rock_steel_friction_deg"].get<double>() == 5.0);
   CHECK(std::abs(f.load_half - base().load_half) + std::abs(f.max - base().max) > 1e-5);
 }
+
+TEST_CASE("Hummel: viscoelastic contacts travel further to the peak the slower the laboratory's press, and beta 0 is the base curve",
+          "[sim][hummel][mechanisms][slow]") {
+  HummelSettings s = small();
+  s.mechanisms.normal_law = "viscoelastic";
+  s.mechanisms.set("creep_fraction", 0.5);
+  s.mechanisms.set("creep_time_s", 60.0);
+  validate(s);
+  CHECK(to_json(s)["mechanisms"].dump().find("viscoelastic") != std::string::npos);
+  // 2 mm/min: the loading of a few mm lasts minutes of the laboratory's, tau is one: contacts creep.
+  s.lab_speed_m_s = 2e-3 / 60.0;
+  const Measured slow = run(s);
+  // 2 m/s: the test lasts milliseconds of the laboratory's, nothing creeps: the elastic law's curve, nearly.
+  s.lab_speed_m_s = 2.0;
+  const Measured fast = run(s);
+  CAPTURE(slow.load_half, slow.max, fast.load_half, fast.max, base().load_half, base().max);
+  CHECK(slow.max > fast.max + 0.1e-3);
+  CHECK(slow.load_half > fast.load_half);
+  CHECK(std::abs(fast.max - base().max) < 0.25 * (slow.max - base().max));
+  // The laboratory's clock of the slow test: the loading's simulated time x plate speed / lab speed.
+  const auto& c = slow.test.curve;
+  size_t peak = 0;
+  for (size_t k = 0; k < c.size(); ++k)
+    if (c[k].phase == Phase::load) peak = k;
+  CHECK(c[peak].lab_time_s - c[0].lab_time_s ==
+        Approx((c[peak].time_s - c[0].time_s) * s.plate_speed_m_s / (2e-3 / 60.0)).epsilon(1e-9));
+  // creep_fraction 0 is the elastic law, step for step.
+  s.mechanisms.set("creep_fraction", 0.0);
+  s.lab_speed_m_s.reset();
+  const Measured off = run(s);
+  REQUIRE(off.test.curve.size() == base().test.curve.size());
+  for (size_t k = 0; k < off.test.curve.size(); ++k) CHECK(off.test.curve[k].force_N == base().test.curve[k].force_N);
+}

@@ -93,9 +93,10 @@ int run(Args& args) {
   const auto& c = pk.test.curve;
   if (c.size() < 2) throw CliError("the run recorded fewer than 2 samples");
 
-  // Samples evenly in time (the press's sampling rate), interpolated, with Gaussian sensor noise.
+  // Samples evenly in the laboratory's time (the press's sampling rate; the simulated press runs
+  // plate_speed / lab_speed times faster), interpolated, with Gaussian sensor noise.
   sim::stats::SplitMix rng(static_cast<std::uint64_t>(noise_seed) * 0x9e3779b97f4a7c15ull + 17);
-  const double t_end = c.back().time_s, t_start = c.front().time_s;
+  const double t_end = c.back().lab_time_s, t_start = c.front().lab_time_s;
   std::ostringstream csv;
   csv << "# Hummel test made by ballast make-recording (a simulation written as a press writes it): seed " << seed
       << ", peak " << s.peak_forces_N.front() << " N, force noise sd " << force_noise_N << " N, displacement noise sd "
@@ -104,9 +105,9 @@ int run(Args& args) {
   size_t j = 0;
   for (long i = 0; i < samples; ++i) {
     const double t = t_start + (t_end - t_start) * double(i) / double(samples - 1);
-    while (j + 2 < c.size() && c[j + 1].time_s < t) ++j;
-    const double span = c[j + 1].time_s - c[j].time_s;
-    const double a = span > 0 ? std::clamp((t - c[j].time_s) / span, 0.0, 1.0) : 0.0;
+    while (j + 2 < c.size() && c[j + 1].lab_time_s < t) ++j;
+    const double span = c[j + 1].lab_time_s - c[j].lab_time_s;
+    const double a = span > 0 ? std::clamp((t - c[j].lab_time_s) / span, 0.0, 1.0) : 0.0;
     const double d = c[j].crosshead_m + a * (c[j + 1].crosshead_m - c[j].crosshead_m) + 1e-3 * disp_noise_mm * gaussian(rng);
     const double f = c[j].force_N + a * (c[j + 1].force_N - c[j].force_N) + force_noise_N * gaussian(rng);
     csv << number_text(t, comma) << delim << number_text(d * to_length, comma) << delim << number_text(f * to_force, comma) << "\n";
@@ -119,6 +120,8 @@ int run(Args& args) {
   truth["force_noise_sd_N"] = force_noise_N;
   truth["displacement_noise_sd_mm"] = disp_noise_mm;
   truth["samples"] = samples;
+  truth["lab_speed_m_s"] = s.lab_speed();
+  truth["time_column"] = "laboratory seconds: simulated time x plate speed / lab_speed_m_s, segment by segment";
   truth["noise_seed"] = noise_seed;
   truth["settings"] = sim::to_json(s);
   truth["result"] = {{"peak_force_N", pk.test.peak_force_N},
@@ -152,7 +155,9 @@ const Command kMakeRecording{
     "Fills the Hummel tube with its own packing seed, loads it to the peak force and unloads (the\n"
     "[hummel] settings of --config, e.g. non-default rock_kv_N_m3, f0_Pa_m, rock_friction_deg), then\n"
     "writes the curve as a press would: samples evenly in time with Gaussian sensor noise, in the lab's\n"
-    "units and delimiter. FILE.truth.json beside it is the answer key (every setting, seeds, noise).\n"
+    "units and delimiter. The time column is the laboratory's: the simulated press runs plate_speed_m_s,\n"
+    "the laboratory's lab_speed_m_s ([hummel], unset: 2 mm/min). FILE.truth.json beside it is the answer\n"
+    "key (every setting, seeds, noise).\n"
     "  --config FILE              a TOML file with a [hummel] table (docs/config.md)\n"
     "  --peak-force F             the peak, with its unit (30kN)\n"
     "  --seed S                   packing seed: rocks generated, order, rotations (101)\n"

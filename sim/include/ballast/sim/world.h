@@ -26,7 +26,7 @@ struct EnergyLedger {
   double friction_J = 0.0;        // dissipated by Coulomb sliding, cumulative
   double driven_work_J = 0.0;     // done on the bodies by driven bodies, cumulative
   double removed_J = 0.0;         // energy of bodies removed or contacts dropped (crushing), cumulative
-  double plastic_J = 0.0;         // dissipated by a plastic normal law, cumulative
+  double plastic_J = 0.0;         // dissipated by a plastic or viscous normal law, cumulative
   double rolling_elastic_J = 0.0; // stored by rolling resistance in current contacts
   // Energy given to contacts found already overlapping (placed or broken into each other, or a first
   // step's penetration: k_v V² / 2A), cumulative: it enters the balance like work put in, so that a
@@ -63,6 +63,10 @@ class World {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  // Laboratory seconds per simulated second: the clock of rate-dependent laws (a viscous normal law).
+  // A load test sets it each step to the crosshead speed over the laboratory's (the press is simulated
+  // faster than it runs); 1 elsewhere.
+  double lab_time_per_s = 1.0;
   // The step below which no body may pull it (EngineSettings::inertia_floor; 0: none), set when the
   // run starts: a body whose critical step is shorter gets its inertia scaled instead.
   double dt_floor_s = 0.0;

@@ -41,7 +41,8 @@ struct Candidate {
 };
 
 // The catalogue for the Hummel test: frame compliance, wall friction, Weibull strength scatter, a
-// strength size effect, elasto-plastic contacts, rolling resistance.
+// strength size effect, elasto-plastic contacts, rolling resistance, rate dependence (viscoelastic
+// contacts on the laboratory's clock).
 std::vector<Candidate> hummel_candidates();
 
 // A problem with the candidate switched on (its choices made) and its parameter free.

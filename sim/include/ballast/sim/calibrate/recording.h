@@ -48,6 +48,9 @@ struct Recording {
 };
 
 Recording read_recording(const std::string& path);
+// The press's crosshead speed on the loading branch (m/s): displacement over time from the first
+// sample to the peak's. None without a time column or when the loading branch does not advance.
+std::optional<double> loading_speed_m_s(const Recording& r);
 RecordedPsd read_recording_psd(const std::string& path);
 
 }  // namespace ballast::sim

@@ -43,6 +43,9 @@ struct ControlProgram {
   bool switch_after_step = false;
   double frame_stiffness_N_m = 0.0;  // 0: rigid frame
   double release_speed_factor = 5.0;
+  // The laboratory's crosshead speed this test stands for (m/s; 0: none). A segment at speed v then
+  // lasts v / lab_speed_m_s laboratory seconds per simulated second: the clock of rate-dependent laws.
+  double lab_speed_m_s = 0.0;
 
   // Load to `peak` at `speed`, optionally hold it for `hold_s`, run `cycles` unload–reload cycles
   // between low_fraction × peak and the peak, then unload to zero; unloading at `unload_speed`
@@ -68,6 +71,12 @@ class PlateController {
     return program_.frame_stiffness_N_m > 0.0 ? travel_m + force_N / program_.frame_stiffness_N_m : travel_m;
   }
   const ControlProgram& program() const { return program_; }
+  // Laboratory seconds per simulated second in the current segment (its speed over the laboratory's;
+  // a hold keeps its loading speed's ratio); 1 without a laboratory speed.
+  double lab_time_per_s() const {
+    if (!(program_.lab_speed_m_s > 0.0)) return 1.0;
+    return program_.segments[std::min(current_, program_.segments.size() - 1)].speed_m_s / program_.lab_speed_m_s;
+  }
   // This controller's state (segment, clock, crosshead, deepest travel) running another program whose
   // segments up to the current one have the same kinds (a lower peak of the same test).
   PlateController with_program(ControlProgram program) const;

@@ -4,7 +4,9 @@
 //
 // The contact law stage integrates the normal work of each contact, W += ½ (F_prev + F) δ with δ the
 // normal approach of the step; the law says which fraction of this step's work is dissipated (the rest
-// is stored and comes back on unloading), so the energy ledger stays exact for any law.
+// is stored and comes back on unloading), so the energy ledger stays exact for any law. A law with a
+// clock (a viscous one) may also release part of what its contact stores without any work, as a held
+// contact relaxes: that part is dissipated too.
 #pragma once
 #include "ballast/sim/mechanisms/mechanism.h"
 
@@ -13,11 +15,13 @@ namespace ballast::sim {
 struct NormalInput {
   double volume_m3 = 0.0;  // overlap volume V this step
   double kv_N_m3 = 0.0;    // the pair's volumetric stiffness k_v (the loading stiffness)
+  double dt_lab_s = 0.0;   // this step's duration on the laboratory's clock (dt x World::lab_time_per_s)
 };
 
 struct NormalOutput {
   double force_N = 0.0;              // F_n >= 0
   double dissipated_fraction = 0.0;  // of this step's normal work
+  double released_fraction = 0.0;    // of the contact's stored normal energy (after this step's work), dissipated
 };
 
 class NormalLaw {
@@ -33,7 +37,7 @@ class NormalLaw {
   // A contact found already overlapping is given the energy of pressing it in elastically,
   // k_v V² / (2A); a law that dissipates part of that work stores only this fraction of it.
   virtual double stored_fraction_when_fresh() const { return 1.0; }
-  // Whether the law dissipates (a non-zero dissipated_fraction); the energy such a contact still stores
+  // Whether the law dissipates (a non-zero dissipated_fraction or released_fraction); the energy such a contact still stores
   // when it separates is lost too (its stored energy is not a function of the overlap alone).
   virtual bool plastic() const { return false; }
 };

@@ -53,6 +53,12 @@ struct HummelSettings {
   int cycles = 0;                       // unload-reload cycles between cycle_low_fraction x peak and the peak
   double cycle_low_fraction = 0.1;
   double frame_stiffness_N_m = 0.0;     // press frame and platen compliance in series with the plate (0: rigid)
+  // The laboratory's crosshead speed the simulated test stands for (m/s): the clock of rate-dependent
+  // laws (a viscous normal law) runs plate_speed_m_s / lab_speed laboratory seconds per simulated
+  // second. Unset: kDefaultLabSpeed_m_s; calibrate measures it from the recordings' time column.
+  std::optional<double> lab_speed_m_s;
+  static constexpr double kDefaultLabSpeed_m_s = 2e-3 / 60.0;  // 2 mm/min (assumed: 400 kN in about 10 min)
+  double lab_speed() const { return lab_speed_m_s.value_or(kDefaultLabSpeed_m_s); }
   MechanismSettings mechanisms = [] {
     MechanismSettings m;
     m.crushing = true;

@@ -81,6 +81,7 @@ class LoadTest {
   std::string target_;
   LoadTestResult r_;
   double z0_ = 0.0, stiffness_ = 0.0, d_prev_ = 0.0, f_prev_ = 0.0, wall_s_ = 0.0;
+  double lab_time_s_ = 0.0;  // the laboratory's clock since the start (CurveSample::lab_time_s)
   std::int64_t k_ = 0;
   bool done_ = false;
   std::size_t events_seen_ = 0;

@@ -20,6 +20,9 @@ struct CurveSample {
   double force_N = 0.0;
   Phase phase = Phase::load;
   int breaks = 0;  // breaks so far
+  // The laboratory's clock (s): simulated time scaled segment by segment by the controller's
+  // lab_time_per_s (equal to time_s without a laboratory speed).
+  double lab_time_s = 0.0;
 };
 
 struct BreakRecord {

@@ -295,7 +295,7 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
       const size_t m = sorted.size();
       p.settings.lab_speed_m_s = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
       le = {{"lab_speed_m_s", *p.settings.lab_speed_m_s},
-            {"from", "the median of the recordings' loading speeds (time columns: displacement over time from the first sample to the peak)"},
+            {"from", "the median of the recordings' loading speeds: displacement over time from the first sample to the peak"},
             {"per_recording_m_s", speeds}};
     } else {
       le = {{"lab_speed_m_s", p.settings.lab_speed()}, {"from", "the default (no recording has a time column)"}};

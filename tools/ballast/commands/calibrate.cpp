@@ -68,6 +68,8 @@ int run(Args& args) {
     std::printf(" on %d MPI ranks (%d thread(s) on rank 0)\n", mpi.size(), threads);
   else
     std::printf(" on %d thread(s)\n", threads);
+  std::printf("calibrate: laboratory crosshead speed %.4g mm/min, the clock of rate-dependent laws (%s)\n",
+              6e4 * p.settings.lab_speed(), p.config_echo["lab_speed"].value("from", "the default").c_str());
   if (resume) std::printf("calibrate: resuming from %s (%zu runs in the journal)\n", (dir + "/journal.jsonl").c_str(), journal.size());
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();

@@ -100,8 +100,12 @@ void write_report(const std::string& dir, const nlohmann::json& j, const std::ve
                     num(s["step"].get<double>()), s["ok"].get<bool>() ? num(s["chi2_drop_fixed_base"].get<double>()) : "-"});
   body << "<h2>Screening at the baseline's best fit</h2>\n<p>The score is the linear drop of &chi;&sup2; a step along the "
           "candidate's effect gives with the base parameters free to move as well (their effect measured by one step "
-          "each); the last column holds them at the baseline's values.</p>\n"
-       << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step", "with base held"}, rows, 3);
+          "each); the last column holds them at the baseline's values.</p>\n";
+  if (j.contains("lab_speed"))
+    body << "<p>Rate-dependent candidates run on the laboratory's clock: the press at "
+         << num(6e4 * j["lab_speed"]["lab_speed_m_s"].get<double>()) << " mm/min ("
+         << report::html_escape(j["lab_speed"]["from"].get<std::string>()) << ").</p>\n";
+  body << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step", "with base held"}, rows, 3);
   rows.clear();
   if (j.contains("refits"))
     for (const auto& r : j["refits"]) {
@@ -215,6 +219,8 @@ int run(Args& args) {
     };
     return campaign::journaled(*journals.back(), tagged);
   };
+  std::printf("diagnose: laboratory crosshead speed %.4g mm/min, the clock of rate-dependent candidates (%s)\n",
+              6e4 * base.settings.lab_speed(), base.config_echo["lab_speed"].value("from", "the default").c_str());
   sim::DiagnosisSettings ds;
   ds.refits = static_cast<int>(refits);
   const auto t0 = std::chrono::steady_clock::now();
@@ -233,6 +239,8 @@ int run(Args& args) {
   j[sim::diagnosis_keys::report] = "report.html";
   j["tool"] = std::string("ballast diagnose ") + BALLAST_VERSION;
   j["timing"] = timing;
+  // The clock of rate-dependent candidates (the laboratory's crosshead speed, docs/calibrate.md).
+  if (base.config_echo.contains("lab_speed")) j["lab_speed"] = base.config_echo["lab_speed"];
   write_report(dir, j, band_plots(d, base));
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)

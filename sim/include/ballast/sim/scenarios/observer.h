@@ -20,8 +20,8 @@ struct CurveSample {
   double force_N = 0.0;
   Phase phase = Phase::load;
   int breaks = 0;  // breaks so far
-  // The laboratory's clock (s): simulated time scaled segment by segment by the controller's
-  // lab_time_per_s (equal to time_s without a laboratory speed).
+  // The laboratory's clock (s) since the load test started: simulated time scaled segment by segment
+  // by the controller's lab_time_per_s (without a laboratory speed, time_s minus the start's).
   double lab_time_s = 0.0;
 };
 

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "ballast/sim/calibrate/statistics.h"
 #include "ballast/sim/config/checked_table.h"
 #include "ballast/sim/fnv1a.h"
 #include "ballast/sim/sim_error.h"
@@ -290,10 +291,7 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
     for (const auto& r : p.recordings)
       if (const auto v = loading_speed_m_s(r.recording)) speeds.push_back(*v);
     if (!speeds.empty()) {
-      std::vector<double> sorted = speeds;
-      std::sort(sorted.begin(), sorted.end());
-      const size_t m = sorted.size();
-      p.settings.lab_speed_m_s = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+      p.settings.lab_speed_m_s = stats::median(speeds);
       le = {{"lab_speed_m_s", *p.settings.lab_speed_m_s},
             {"from", "the median of the recordings' loading speeds: displacement over time from the first sample to the peak"},
             {"per_recording_m_s", speeds}};

@@ -186,6 +186,13 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   return out;
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 double weighted_quantile(std::vector<std::pair<double, double>> vw, double q) {
   if (vw.empty()) return std::nan("");
   std::sort(vw.begin(), vw.end());

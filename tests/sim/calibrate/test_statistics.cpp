@@ -144,6 +144,12 @@ TEST_CASE("weighted quantiles", "[sim][calibrate]") {
   CHECK(weighted_quantile({{3, 1}, {1, 1}}, 0.25) == 1);
 }
 
+TEST_CASE("the median: the middle value, the mean of the middle two for an even count, NaN for none", "[sim][calibrate]") {
+  CHECK(median({3, 1, 2}) == 2);
+  CHECK(median({4, 1, 3, 2}) == 2.5);
+  CHECK(std::isnan(median({})));
+}
+
 TEST_CASE("box-constrained least squares finds the minimum a fine search of the box finds", "[sim][calibrate]") {
   SplitMix rng(11);
   auto u = [&] { return 2 * rng.uniform() - 1; };

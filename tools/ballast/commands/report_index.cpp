@@ -25,6 +25,7 @@
 #include "ballast/output/hummel_output.h"
 #include "ballast/shape/report/html.h"
 #include "ballast/sim/calibrate/diagnosis.h"
+#include "ballast/sim/calibrate/statistics.h"
 
 namespace ballast::cli {
 namespace {
@@ -49,13 +50,6 @@ std::string fixed(double v, int decimals) {
   std::string t = buf;
   if (t[0] == '-' && t.find_first_not_of("-0.") == std::string::npos) t.erase(0, 1);  // no "-0.00"
   return t;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 double max_of(const std::vector<double>& v) { return v.empty() ? NAN : *std::max_element(v.begin(), v.end()); }
@@ -203,8 +197,8 @@ void read_convert(const fs::path& dir, Stage& st) {
   st.headline = sig(converted, 6) + " of " + std::to_string(total) + " scans converted";
   if (!faces.empty()) {
     st.headline += "; " + sig(*std::min_element(faces.begin(), faces.end()), 4) + "–" + sig(max_of(faces), 4) +
-                   " faces; distance to the scan: rms " + fixed(median(rms), 2) + " % r_eq (median), Hausdorff " +
-                   fixed(median(haus), 1) + " % r_eq (median; max " + fixed(max_of(haus), 1) + " %)";
+                   " faces; distance to the scan: rms " + fixed(sim::stats::median(rms), 2) + " % r_eq (median), Hausdorff " +
+                   fixed(sim::stats::median(haus), 1) + " % r_eq (median; max " + fixed(max_of(haus), 1) + " %)";
   }
   std::vector<std::pair<std::string, std::string>> figs = {
       {"scans converted", sig(converted, 6) + " of " + std::to_string(total)},
@@ -215,11 +209,11 @@ void read_convert(const fs::path& dir, Stage& st) {
     for (double f : faces) sum += f;
     figs.push_back({"faces per polyhedron (min / mean / max)", sig(*std::min_element(faces.begin(), faces.end()), 4) +
                                                                  " / " + sig(sum / faces.size(), 3) + " / " + sig(max_of(faces), 4)});
-    figs.push_back({"rms distance scan–polyhedron, % r_eq (median / max)", fixed(median(rms), 2) + " / " + fixed(max_of(rms), 2)});
-    figs.push_back({"Hausdorff distance, % r_eq (median / max)", fixed(median(haus), 2) + " / " + fixed(max_of(haus), 2)});
+    figs.push_back({"rms distance scan–polyhedron, % r_eq (median / max)", fixed(sim::stats::median(rms), 2) + " / " + fixed(max_of(rms), 2)});
+    figs.push_back({"Hausdorff distance, % r_eq (median / max)", fixed(sim::stats::median(haus), 2) + " / " + fixed(max_of(haus), 2)});
     if (!vol_err.empty())
       figs.push_back({"|volume error| vs closed scans, % (median / max; " + std::to_string(vol_err.size()) + " closed)",
-                      fixed(median(vol_err), 2) + " / " + fixed(max_of(vol_err), 2)});
+                      fixed(sim::stats::median(vol_err), 2) + " / " + fixed(max_of(vol_err), 2)});
     figs.push_back({"scans with warnings (open mesh, inferred units, …)", std::to_string(warned)});
   }
   st.body = figures_table(figs);

@@ -65,6 +65,9 @@ struct ShrunkCovariance {
 // of one recording share a pack, those of two recordings only the seed mean); all pairs are shrunk alike.
 ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<int>& block = {});
 
+// The median (the mean of the middle two for an even count); NaN for none.
+double median(std::vector<double> v);
+
 // The value below which `q` of the weight lies (weights need not be normalised).
 double weighted_quantile(std::vector<std::pair<double, double>> value_weight, double q);
 

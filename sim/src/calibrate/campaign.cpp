@@ -198,8 +198,9 @@ ParameterEstimate estimate(const FreeParameter& q, const Posterior& post, size_t
 
 class Campaign {
  public:
-  Campaign(const CalibrationProblem& p, const TaskRunner& runner, const std::function<void(const CampaignProgress&)>& progress)
-      : p_(p), runner_(runner), progress_(progress), np_(p.parameters.size()), nf_(p.feature_count()) {
+  Campaign(const CalibrationProblem& p, const TaskRunner& runner, const std::function<void(const CampaignProgress&)>& progress,
+           const PriorRuns* prior)
+      : p_(p), runner_(runner), progress_(progress), prior_(prior), np_(p.parameters.size()), nf_(p.feature_count()) {
     y_rec_.resize(static_cast<Eigen::Index>(nf_));
     sensor_ = Eigen::MatrixXd::Zero(nf_, nf_);
     size_t off = 0;
@@ -218,7 +219,7 @@ class Campaign {
       weight_.push_back(it == p.phase_weights.end() ? 1.0 : it->second);
       floor_.push_back(f.phase == "psd" ? kPsdFloor_percent : kTravelFloor_m);
     }
-    total_runs_ = campaign_runs(p);
+    total_runs_ = campaign_runs(p, prior);
     t0_ = std::chrono::steady_clock::now();
   }
 
@@ -240,6 +241,7 @@ class Campaign {
   const CalibrationProblem& p_;
   const TaskRunner& runner_;
   const std::function<void(const CampaignProgress&)>& progress_;
+  const PriorRuns* prior_;
   size_t np_, nf_;
   std::vector<Feature> features_;
   std::vector<double> weight_, floor_;
@@ -375,7 +377,39 @@ stats::Surrogate Campaign::fit(const Box* within) {
 
 CampaignResult Campaign::run() {
   const Box unit = Box::unit(np_);
-  // 0. The warm start's points, if any.
+  Box design_box = unit;
+  // 0. The points taken over from another campaign, then the warm start's points, if any.
+  if (prior_) {
+    size_t taken = 0;
+    for (const PointRecord& pt : prior_->points) {
+      if (pt.values.size() != np_)
+        throw InputError("calibration: a point taken over from " + prior_->from + " has " + std::to_string(pt.values.size()) +
+                         " values, expected " + std::to_string(np_));
+      if (pt.seeds.size() < p_.seeds.size() || !std::equal(p_.seeds.begin(), p_.seeds.end(), pt.seeds.begin()))
+        throw InputError("calibration: a point taken over from " + prior_->from + " ran on other seeds");
+      if (pt.ok && pt.mean_features.size() != nf_)
+        throw InputError("calibration: a point taken over from " + prior_->from + " has " + std::to_string(pt.mean_features.size()) +
+                         " features, expected " + std::to_string(nf_));
+      points_.push_back(pt);
+      units_.push_back(units_of(p_, pt.values));
+      taken += pt.ok;
+    }
+    if (!prior_->design_lo.empty()) {
+      if (prior_->design_lo.size() != np_ || prior_->design_hi.size() != np_)
+        throw InputError("calibration: the design box taken over from " + prior_->from + " has the wrong dimension");
+      for (size_t d = 0; d < np_; ++d) {
+        design_box.lo[d] = std::clamp(prior_->design_lo[d], 0.0, 1.0);
+        design_box.hi[d] = std::clamp(prior_->design_hi[d], design_box.lo[d], 1.0);
+      }
+    }
+    std::ostringstream m;
+    m << taken << " points (on seeds";
+    for (auto seed : p_.seeds) m << " " << seed;
+    m << ") taken over from " << prior_->from << " into the response surface"
+      << (prior_->scatter_cov.empty() ? "" : ", with its scatter between packs (" + std::to_string(prior_->scatter_packs) + " packs)")
+      << "; the design covers part of the box";
+    notices_.push_back(m.str());
+  }
   if (!p_.start_points.empty()) {
     std::vector<std::vector<double>> units;
     for (const auto& v : p_.start_points) {
@@ -385,14 +419,20 @@ CampaignResult Campaign::run() {
     run_points("start", units);
   }
   // 1. Design over the whole box.
-  run_points("design", stats::maximin_lhs(static_cast<size_t>(design_n(p_)), unit, 0x5eed0001));
+  run_points("design", stats::maximin_lhs(static_cast<size_t>(design_n(p_)), design_box, 0x5eed0001));
   stats::Surrogate s = fit(nullptr);
   Posterior post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 101);
 
-  // 2. The scatter between packs at the best point so far (the posterior's mode).
-  const size_t scatter_point = points_.size();
-  run_points("scatter", {post.mode}, p_.scatter_seeds);
-  {
+  // 2. The scatter between packs at the best point so far (the posterior's mode), unless taken over.
+  if (prior_ && !prior_->scatter_cov.empty()) {
+    if (prior_->scatter_cov.size() != nf_ * nf_)
+      throw InputError("calibration: the scatter taken over from " + prior_->from + " has the wrong size");
+    scatter_ = Eigen::Map<const Eigen::MatrixXd>(prior_->scatter_cov.data(), static_cast<Eigen::Index>(nf_), static_cast<Eigen::Index>(nf_));
+    shrinkage_ = prior_->shrinkage;
+    scatter_packs_ = prior_->scatter_packs;
+  } else {
+    const size_t scatter_point = points_.size();
+    run_points("scatter", {post.mode}, p_.scatter_seeds);
     const PointRecord& pt = points_[scatter_point];
     std::vector<size_t> good;
     for (size_t k = 0; k < pt.runs.size(); ++k)
@@ -536,6 +576,7 @@ CampaignResult Campaign::run() {
   {
     const Eigen::MatrixXd sig = sigma(false);
     out.noise_covariance.assign(sig.data(), sig.data() + sig.size());  // symmetric: the order does not matter
+    out.scatter_cov.assign(scatter_.data(), scatter_.data() + scatter_.size());
   }
   out.shrinkage = shrinkage_;
   out.scatter_packs = scatter_packs_;
@@ -568,10 +609,11 @@ CampaignResult Campaign::run() {
 
 }  // namespace
 
-size_t campaign_runs(const CalibrationProblem& p) {
+size_t campaign_runs(const CalibrationProblem& p, const PriorRuns* prior) {
   const size_t n = p.seeds.size();
-  return static_cast<size_t>(design_n(p) + zoom_n(p) + posterior_n(p) + 2 + static_cast<int>(p.start_points.size())) * n +
-         p.scatter_seeds.size();
+  const bool scatter = !prior || prior->scatter_cov.empty();  // its point runs on the seeds and the scatter seeds
+  return static_cast<size_t>(design_n(p) + zoom_n(p) + posterior_n(p) + (scatter ? 2 : 1) + static_cast<int>(p.start_points.size())) * n +
+         (scatter ? p.scatter_seeds.size() : 0);
 }
 
 namespace {
@@ -652,10 +694,10 @@ PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const 
 }
 
 CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runner,
-                            const std::function<void(const CampaignProgress&)>& progress) {
+                            const std::function<void(const CampaignProgress&)>& progress, const PriorRuns* prior) {
   if (p.parameters.empty()) throw InputError("calibration: no free parameters");
   if (p.recordings.empty()) throw InputError("calibration: no recordings");
-  Campaign c(p, runner, progress);
+  Campaign c(p, runner, progress, prior);
   return c.run();
 }
 

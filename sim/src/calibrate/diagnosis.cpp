@@ -361,12 +361,62 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
   return out;
 }
 
+namespace {
+// The candidate's null setting at a point of the base parameters: null_value, or the base parameter
+// null_same_as there (free) or as fixed (InputError for an unknown key).
+double null_at(const CalibrationProblem& base, const Candidate& c, const std::vector<double>& values) {
+  if (c.null_same_as.empty()) return c.null_value;
+  const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
+  HummelSettings fixed = base.settings;
+  return it != base.parameters.end() ? values[static_cast<size_t>(it - base.parameters.begin())] : hummel_schema(fixed).get(c.null_same_as);
+}
+}  // namespace
+
+PriorRuns baseline_as_prior(const CalibrationProblem& base, const CampaignResult& baseline, const Candidate& c,
+                            const DiagnosisSettings& s, CalibrationProblem& p) {
+  PriorRuns prior;
+  prior.from = "the baseline";
+  for (size_t k = 0; k < baseline.points.size(); ++k) {
+    PointRecord pt = baseline.points[k];
+    const double v = null_at(base, c, pt.values);
+    if (!(v >= c.parameter.min && v <= c.parameter.max)) continue;  // the mechanism cannot be off within its range there
+    pt.values.push_back(v);
+    // The baseline's best fit with the mechanism off is the refit's warm start (a diagnosis scores
+    // the better of it and the refit's best fit).
+    pt.stage = k == baseline.best_point ? "start" : "baseline " + pt.stage;
+    prior.points.push_back(std::move(pt));
+  }
+  // The scatter between packs C, measured at the baseline's scatter point (the campaign adds the
+  // sensors' and the seed mean's parts to it again).
+  prior.scatter_cov = baseline.scatter_cov;
+  prior.shrinkage = baseline.shrinkage;
+  prior.scatter_packs = baseline.scatter_packs;
+  // The design: the base parameters over the box the baseline's posterior was trusted in, the
+  // candidate's parameter over its whole range.
+  const size_t np = p.parameters.size();
+  prior.design_lo.assign(np, 0.0);
+  prior.design_hi.assign(np, 1.0);
+  if (baseline.posterior.contains("trusted_box"))
+    for (size_t j = 0; j + 1 < np; ++j) {
+      const FreeParameter& q = p.parameters[j];
+      const auto& b = baseline.posterior["trusted_box"].at(q.key);
+      prior.design_lo[j] = std::clamp(q.unit(b.at(0).get<double>()), 0.0, 1.0);
+      prior.design_hi[j] = std::clamp(q.unit(b.at(1).get<double>()), 0.0, 1.0);
+    }
+  const int n = static_cast<int>(np);
+  if (p.design_points == 0) p.design_points = s.refit_design > 0 ? s.refit_design : 2 * n;
+  if (p.zoom_points == 0) p.zoom_points = s.refit_zoom > 0 ? s.refit_zoom : 2 * n;
+  if (p.posterior_points == 0) p.posterior_points = s.refit_posterior > 0 ? s.refit_posterior : n + 2;
+  return prior;
+}
+
 Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>& candidates, const DiagnosisSettings& s,
                    const RunnerFactory& runners, const std::function<void(const std::string&)>& log) {
   auto say = [&](const std::string& m) {
     if (log) log(m);
   };
   Diagnosis d;
+  d.refits_from_baseline = s.refit_from_baseline;
   say("baseline calibration");
   d.baseline = run_campaign(base, runners("baseline", base));
   d.misfit_before = chi2_per_dof_of(d.baseline);
@@ -402,19 +452,16 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     const Candidate& c = candidates[i];
     say("refit with " + c.name);
     CalibrationProblem p = with_candidate(base, c);
-    // The warm start: the baseline's best fit with the mechanism off.
-    std::vector<double> start = bbest.values;
-    double null_value = c.null_value;
-    if (!c.null_same_as.empty()) {
-      // The base parameter's best fit if it is free, else its fixed setting (InputError for an unknown key).
-      const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
-      HummelSettings fixed = base.settings;
-      null_value = it != base.parameters.end() ? bbest.values[static_cast<size_t>(it - base.parameters.begin())]
-                                               : hummel_schema(fixed).get(c.null_same_as);
+    if (s.refit_from_baseline) {
+      const PriorRuns prior = baseline_as_prior(base, d.baseline, c, s, p);
+      d.refits.emplace_back(c, run_campaign(p, runners("refit_" + c.name, p), {}, &prior));
+    } else {
+      // The warm start: the baseline's best fit with the mechanism off (as near as its range allows).
+      std::vector<double> start = bbest.values;
+      start.push_back(std::clamp(null_at(base, c, bbest.values), c.parameter.min, c.parameter.max));
+      p.start_points = {start};
+      d.refits.emplace_back(c, run_campaign(p, runners("refit_" + c.name, p)));
     }
-    start.push_back(std::clamp(null_value, c.parameter.min, c.parameter.max));
-    p.start_points = {start};
-    d.refits.emplace_back(c, run_campaign(p, runners("refit_" + c.name, p)));
     const CampaignResult& r = d.refits.back().second;
     Diagnosis::RefitScore score;
     score.chi2 = std::numeric_limits<double>::infinity();
@@ -516,9 +563,16 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     e["chi2_under_baseline_noise"] = d.refit_scores[k].chi2;
     e["chi2_from"] = d.refit_scores[k].from;
     e["null_value"] = c.null_same_as.empty() ? nlohmann::json(c.null_value) : nlohmann::json(c.null_same_as);
+    e["runs"] = 0;
+    for (const auto& pt : r.points)
+      if (pt.stage.rfind("baseline", 0) != 0 && pt.stage != "start") e["runs"] = e["runs"].get<size_t>() + pt.runs.size();
     j["refits"].push_back(e);
     if (name == d.mechanism) j["answer"] = e;
   }
+  j["refits_from"] = d.refits_from_baseline
+                        ? "the baseline: its points (the mechanism at its null setting) in the response surface, its scatter "
+                          "between packs as the noise, a smaller design over the box its posterior was trusted in"
+                        : "scratch: each refit a calibration of its own (the whole box, its own scatter packs)";
   j["rule"] =
       "screen every candidate at the baseline's best fit (common seeds), its score the linear chi2 drop of a step "
       "along its effect with the base parameters free to move too; refit those whose score exceeds 2.71 (or 0.5 when "

@@ -8,6 +8,7 @@
 
 #include "ballast/sim/calibrate/campaign.h"
 #include "ballast/sim/calibrate/statistics.h"
+#include "ballast/sim/sim_error.h"
 
 using namespace ballast::sim;
 
@@ -117,4 +118,72 @@ TEST_CASE("the campaign is the same whatever order its runs finish in", "[sim][c
     CHECK(x.parameters[i].hi95 == y.parameters[i].hi95);
   }
   CHECK(x.misfit.dump() == y.misfit.dump());
+}
+
+TEST_CASE("a campaign continuing another takes over its points and scatter, runs only its own stages and still covers the truth",
+          "[sim][calibrate]") {
+  // The first campaign frees a and b; the second also c (which the features ignore, as a candidate
+  // mechanism without effect), starting from the first's points at c = 0 and its scatter.
+  const std::vector<double> truth = {2.2, 0.7};
+  int cover_a = 0, cover_b = 0, c_undetermined = 0, first_a = 0, first_b = 0;
+  const int trials = 10;
+  for (int t = 0; t < trials; ++t) {
+    CalibrationProblem first = problem({truth[0], truth[1], 0.0}, 5000 + static_cast<std::uint64_t>(t));
+    first.parameters.pop_back();
+    const CampaignResult a = run_campaign(first, runner(false));
+    first_a += a.parameters[0].lo95 <= truth[0] && truth[0] <= a.parameters[0].hi95;
+    first_b += a.parameters[1].lo95 <= truth[1] && truth[1] <= a.parameters[1].hi95;
+    CalibrationProblem second = problem({truth[0], truth[1], 0.0}, 5000 + static_cast<std::uint64_t>(t));
+    second.design_points = second.zoom_points = 6;
+    second.posterior_points = 5;
+    PriorRuns prior;
+    prior.from = "the first campaign";
+    for (PointRecord pt : a.points) {
+      pt.values.push_back(0.0);
+      pt.stage = "first " + pt.stage;
+      prior.points.push_back(pt);
+    }
+    prior.scatter_cov = a.scatter_cov;
+    prior.scatter_packs = a.scatter_packs;
+    prior.shrinkage = a.shrinkage;
+    size_t runs = 0, scatter_runs = 0;
+    const TaskRunner counting = [&](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+                                    const std::function<void(size_t)>& done) {
+      for (const auto& x : tasks) scatter_runs += x.seed > 2;
+      runner(false, &runs)(tasks, results, done);
+    };
+    const CampaignResult r = run_campaign(second, counting, {}, &prior);
+    CHECK(runs == campaign_runs(second, &prior));
+    CHECK(runs == (6 + 6 + 5 + 1) * 2);
+    CHECK(scatter_runs == 0);
+    CHECK(r.scatter_packs == a.scatter_packs);
+    CHECK(r.points.size() == a.points.size() + 18);
+    cover_a += r.parameters[0].lo95 <= truth[0] && truth[0] <= r.parameters[0].hi95;
+    cover_b += r.parameters[1].lo95 <= truth[1] && truth[1] <= r.parameters[1].hi95;
+    c_undetermined += !r.parameters[2].determined;
+  }
+  INFO("covered a " << cover_a << ", b " << cover_b << " of " << trials << " (the first campaign: " << first_a << ", " << first_b
+                     << "); c undetermined " << c_undetermined);
+  // As often as the first campaign's own intervals (within one), and at least 7 of 10 (at a true 95 %
+  // rate, fewer than 8 happens with probability 1 %).
+  CHECK(cover_a >= std::max(7, first_a - 1));
+  CHECK(cover_b >= std::max(7, first_b - 1));
+  CHECK(c_undetermined >= 9);
+}
+
+TEST_CASE("a campaign refuses points or a scatter taken over that do not fit its problem", "[sim][calibrate]") {
+  const CalibrationProblem p = problem({2.0, 1.0, 0.5}, 2100);
+  PriorRuns prior;
+  prior.from = "elsewhere";
+  PointRecord pt;
+  pt.values = {2.0, 1.0};  // two values for three parameters
+  pt.seeds = p.seeds;
+  prior.points = {pt};
+  CHECK_THROWS_AS(run_campaign(p, runner(false), {}, &prior), InputError);
+  prior.points[0].values.push_back(0.5);
+  prior.points[0].seeds = {7, 8};
+  CHECK_THROWS_AS(run_campaign(p, runner(false), {}, &prior), InputError);
+  prior.points.clear();
+  prior.scatter_cov.assign(5, 1.0);
+  CHECK_THROWS_AS(run_campaign(p, runner(false), {}, &prior), InputError);
 }

@@ -198,3 +198,57 @@ TEST_CASE("fit_part: one recording's features alone give that recording's parame
   CHECK_THROWS(fit_part(p, r, std::vector<bool>(2 * kFeatures, false)));
   CHECK_THROWS(fit_part(p, r, std::vector<bool>(3, true)));
 }
+
+TEST_CASE("diagnosis: refits that continue the baseline reach the verdicts of refits from scratch with fewer runs",
+          "[sim][calibrate][diagnose]") {
+  struct Case {
+    std::string truth;
+    double m, q;
+  };
+  const Case cases[] = {{"none", 0, 0}, {"press", 1.5, 0}, {"decoy", 0, 1.5}};
+  int agree = 0, right_continued = 0, right_scratch = 0, trials = 0;
+  size_t runs_continued = 0, runs_scratch = 0;
+  std::string table;
+  for (const Case& c : cases)
+    for (int k = 0; k < 4; ++k) {
+      const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", c.m}, {"q", c.q}}, 8001 + static_cast<std::uint64_t>(k));
+      std::string answer[2];
+      for (int mode = 0; mode < 2; ++mode) {
+        DiagnosisSettings s;
+        s.refit_from_baseline = mode == 0;
+        size_t refit_runs = 0;
+        const RunnerFactory inner = runners();
+        const RunnerFactory counting = [&](const std::string& label, const CalibrationProblem& q) -> TaskRunner {
+          const TaskRunner r = inner(label, q);
+          const bool refit = label.rfind("refit_", 0) == 0;
+          return [r, refit, &refit_runs](const std::vector<EvaluationTask>& t, std::vector<EvaluationResult>& res,
+                                         const std::function<void(size_t)>& done) {
+            if (refit) refit_runs += t.size();
+            r(t, res, done);
+          };
+        };
+        const Diagnosis d = diagnose(p, candidates(), s, counting);
+        answer[mode] = d.verdict == "mechanism" ? d.mechanism : d.verdict;
+        (mode == 0 ? runs_continued : runs_scratch) += refit_runs;
+        for (const auto& [cand, r] : d.refits) {
+          // The continued refit holds the baseline's best fit, with the mechanism off, as its start.
+          const auto start = std::find_if(r.points.begin(), r.points.end(), [](const PointRecord& x) { return x.stage == "start"; });
+          REQUIRE(start != r.points.end());
+          std::vector<double> expect = d.baseline.points[d.baseline.best_point].values;
+          expect.push_back(cand.null_value);
+          CHECK(start->values == expect);
+          if (mode == 0) CHECK(r.scatter_packs == d.baseline.scatter_packs);
+        }
+      }
+      ++trials;
+      agree += answer[0] == answer[1];
+      right_continued += answer[0] == c.truth;
+      right_scratch += answer[1] == c.truth;
+      table += c.truth + ": continued " + answer[0] + ", scratch " + answer[1] + "\n";
+    }
+  INFO(table << "refit runs: continued " << runs_continued << ", scratch " << runs_scratch);
+  CHECK(right_continued >= right_scratch - 1);
+  CHECK(right_continued >= 10);
+  CHECK(agree >= 10);
+  CHECK(2 * runs_continued < runs_scratch);
+}

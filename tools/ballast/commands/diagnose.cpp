@@ -148,6 +148,7 @@ int run(Args& args) {
   const long threads_opt = args.integer("threads", 0);
   const long refits = args.integer("refits", 2);
   const auto only = args.value("candidates");
+  const bool full_refits = args.flag("full-refits");
   args.finish();
   if (!config) throw CliError("--config calib.toml is required (docs/calibrate.md)");
   if (!out) throw CliError("--out DIR is required");
@@ -223,6 +224,7 @@ int run(Args& args) {
               6e4 * base.settings.lab_speed(), base.config_echo["lab_speed"].value("from", "the default").c_str());
   sim::DiagnosisSettings ds;
   ds.refits = static_cast<int>(refits);
+  ds.refit_from_baseline = !full_refits;
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Diagnosis d = sim::diagnose(base, candidates, ds, factory, [&](const std::string& m) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -264,15 +266,18 @@ int run(Args& args) {
 const Command kDiagnose{
     "diagnose", "locate where the calibrated model misses, name the left-out mechanism, refit and show the fit improve",
     "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N]\n"
-    "                        [--candidates NAME,...] [--threads N]\n"
+    "                        [--candidates NAME,...] [--full-refits] [--threads N]\n"
     "       mpirun -np N ballast diagnose ... (rank 0 runs the diagnosis, the other ranks its runs)\n"
     "\n"
     "Calibrates the base model (or replays the runs of --from, a calibrate --out folder), splits its misfit\n"
     "by phase and feature against the noise, screens each candidate mechanism (frame compliance, wall\n"
-    "friction, Weibull strength scatter, a strength size effect, contact plasticity, rolling resistance)\n"
-    "at the baseline's best fit on the same packs, refits the --refits most promising (2) with their\n"
-    "parameter free, and gives the verdict: the mechanism with its interval, 'none' (the base model fits)\n"
-    "or 'unexplained' (a significant misfit that no candidate removes). --candidates screens only those named.\n"
+    "friction, Weibull strength scatter, a strength size effect, contact plasticity, rolling resistance,\n"
+    "rate dependence) at the baseline's best fit on the same packs, refits the --refits most promising (2)\n"
+    "with their parameter free, and gives the verdict: the mechanism with its interval, 'none' (the base\n"
+    "model fits) or 'unexplained' (a significant misfit that no candidate removes). A refit continues the\n"
+    "baseline: its runs (the mechanism off) and its scatter between packs are reused and a smaller design\n"
+    "covers the baseline's trusted box; --full-refits calibrates each candidate from scratch (about twice\n"
+    "the runs). --candidates screens only those named.\n"
     "docs/diagnose.md.\n"
     "Writes DIR/diagnosis.json, DIR/report.html, DIR/baseline/ and DIR/refit_<candidate>/ (calibrate's files);\n"
     "each stage's runs are journalled in its folder, so a rerun into DIR continues where it stopped.\n",

@@ -67,6 +67,7 @@ struct CampaignResult {
   std::vector<double> scatter_sd;           // sqrt(diag C)
   std::vector<double> sensor_sd, surrogate_sd;
   std::vector<double> noise_covariance;     // Σ of a real run's seed mean (row-major, no surrogate term)
+  std::vector<double> scatter_cov;          // C, the scatter between packs (row-major)
   double shrinkage = 0.0;
   int scatter_packs = 0;
   nlohmann::json misfit;                    // by phase and in total at the best fit: chi2, dof, p-value
@@ -74,11 +75,27 @@ struct CampaignResult {
   std::vector<std::string> notices;
 };
 
+// What a campaign takes over from one already run, so as not to run it again (a diagnosis's refit
+// continues its baseline): points run on the same seeds, in this problem's parameters (the baseline's
+// values with the candidate's parameter at its null setting, where the mechanism is off), which enter
+// the response surface as if run here; the scatter between packs measured there (not measured again
+// when given); and the box of the unit cube the design covers instead of the whole cube (the region
+// the baseline's posterior left open, the new parameter over its range).
+struct PriorRuns {
+  std::string from;                   // whose they are, for the notice ("the baseline")
+  std::vector<PointRecord> points;
+  std::vector<double> scatter_cov;    // C, row-major features x features; empty: measure it
+  double shrinkage = 0.0;
+  int scatter_packs = 0;
+  std::vector<double> design_lo, design_hi;  // in the unit cube; empty: the whole cube
+};
+
 CampaignResult run_campaign(const CalibrationProblem& p, const TaskRunner& runner,
-                            const std::function<void(const CampaignProgress&)>& progress = {});
+                            const std::function<void(const CampaignProgress&)>& progress = {},
+                            const PriorRuns* prior = nullptr);
 
 // The number of runs the campaign will ask for (for progress lines and budgets).
-size_t campaign_runs(const CalibrationProblem& p);
+size_t campaign_runs(const CalibrationProblem& p, const PriorRuns* prior = nullptr);
 
 // χ² of seed-mean features against the recordings of `p` with the noise Σ of `noise` (another
 // campaign's: a diagnosis compares its refits with the baseline under the baseline's noise, so that

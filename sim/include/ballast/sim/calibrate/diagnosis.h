@@ -64,7 +64,24 @@ struct DiagnosisSettings {
   double screen_threshold = 2.71;     // a candidate is refitted when its screening drop exceeds this,
   double screen_floor = 0.5;          // or this when the baseline misses significantly (best first)
   double significance_drop = 2.71;    // the refit's χ² drop that names a mechanism
+  // A refit continues the baseline (true): the baseline's points, at the candidate's null setting,
+  // enter its response surface and the baseline's scatter between packs is its noise, so it runs a
+  // smaller design (the points per stage below) over the box the baseline's posterior was trusted in, with the
+  // candidate's parameter over its whole range. false: each refit is a calibration of its own from
+  // scratch (the whole box, its own scatter packs), several times the runs.
+  bool refit_from_baseline = true;
+  // The stages of a refit that continues the baseline, points per stage (design, zoom, posterior);
+  // 0: 2p, 2p and p + 2 for the refit's p free parameters.
+  int refit_design = 0, refit_zoom = 0, refit_posterior = 0;
 };
+
+// What a refit of candidate c takes over from the baseline (DiagnosisSettings::refit_from_baseline):
+// every baseline point at which c's null setting is inside c's range, with it appended (the
+// baseline's best fit becomes the refit's "start" point), the baseline's scatter between packs, and
+// the design's box; sets p's points per stage where p leaves them at 0. p: the refit's problem
+// (with_candidate(base, c)).
+PriorRuns baseline_as_prior(const CalibrationProblem& base, const CampaignResult& baseline, const Candidate& c,
+                            const DiagnosisSettings& s, CalibrationProblem& p);
 
 // One part of the data calibrated alone: one peak load's recordings, or one branch of every
 // recording (loading: the loading phases and the peak; unloading: unloading and permanent). The part's
@@ -126,6 +143,7 @@ struct Diagnosis {
     std::string from;  // "best" or "start"
   };
   std::vector<RefitScore> refit_scores;
+  bool refits_from_baseline = true;  // DiagnosisSettings::refit_from_baseline, as run
   std::string verdict;       // "mechanism", "none" or "unexplained"
   std::string mechanism;     // the named candidate (verdict "mechanism")
   nlohmann::json located;    // phases and features whose misfit is significant at the baseline

@@ -1,31 +1,81 @@
 #!/usr/bin/env bash
-# Diagnosis on recordings with one effect concealed (docs/diagnose.md): six recordings to 10 kN on the
-# small device (60 mm sample, 60 rocks, packing seeds 201-206, 15 N force noise) made with the bundled
-# recordings' hidden k_v and friction (recordings/truth.toml) plus KEY = VALUE, then `ballast diagnose`
-# with recordings/calib.toml's calibration; prints the screening, the verdict and the baseline's fit.
-#   bash scripts/bench-diagnose.sh [KEY VALUE] [OUT]    (default: frame_stiffness_N_m 8e6)
+# Diagnosis on recordings with one effect concealed (docs/diagnose.md), then `ballast diagnose` with
+# its defaults; prints the screening, the verdict, the baseline's fit and the wall time.
+#   [DEVICE=small|default] bash scripts/bench-diagnose.sh [KEY VALUE] [OUT]   (default: frame_stiffness_N_m 8e6)
+# small (default): six recordings to 10 kN on the small device (60 mm sample, 60 rocks, packing seeds
+#   201-206, 15 N force noise) made with the bundled recordings' hidden k_v and friction
+#   (recordings/truth.toml) plus KEY = VALUE; recordings/calib.toml's calibration (k_v, friction free).
+# default: the issue's bar, a two-recording diagnosis on the default device (150 mm sample, 150 rocks):
+#   recordings to 30 and 50 kN (seeds 301, 302) with bench-calibrate.sh's hidden k_v 9e10, f0 5.5e4,
+#   friction 24 deg plus KEY = VALUE; k_v, f0 and friction free, as bench-calibrate.sh's default.
+#   The packs are filled in OUT/packs (a rerun into OUT reuses them; the first run's wall time includes
+#   filling them).
 # A mechanism key needs its switch too: e.g. KEY "crush_criterion" cannot be given here; the
 # candidates' parameters that need no switch are frame_stiffness_N_m and rock_steel_friction_deg.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ballast=${BALLAST:-$root/build/bin/ballast}
+device=${DEVICE:-small}
 key=${1:-frame_stiffness_N_m}
 value=${2:-8e6}
 out=${3:-$(mktemp -d)}
+case "$device" in small | default) ;; *) echo "bench-diagnose.sh: DEVICE must be small or default, got '$device'" >&2; exit 2 ;; esac
 mkdir -p "$out"
-{ cat "$root/recordings/truth.toml"; echo "$key = $value"; } > "$out/truth.toml"
-for k in 1 2 3 4 5 6; do
-  "$ballast" make-recording --config "$out/truth.toml" --count 60 --peak-force 10kN --seed $((200 + k)) --noise-seed $k \
-    --force-noise-N 15 --samples 1500 --out "$out/fc_sample$k.csv" > /dev/null
-done
-sed 's/lab_10kN_sample/fc_sample/' "$root/recordings/calib.toml" > "$out/calib.toml"
-"$ballast" diagnose --config "$out/calib.toml" --out "$out/dg" | grep -E '^(screen|verdict)'
-python3 - "$out/dg/diagnosis.json" <<'EOT'
+out=$(cd "$out" && pwd)
+if [ "$device" = small ]; then
+  { cat "$root/recordings/truth.toml"; echo "$key = $value"; } > "$out/truth.toml"
+  for k in 1 2 3 4 5 6; do
+    "$ballast" make-recording --config "$out/truth.toml" --count 60 --peak-force 10kN --seed $((200 + k)) --noise-seed $k \
+      --force-noise-N 15 --samples 1500 --out "$out/fc_sample$k.csv" > /dev/null
+  done
+  sed 's/lab_10kN_sample/fc_sample/' "$root/recordings/calib.toml" > "$out/calib.toml"
+else
+  printf '[hummel]\nrock_kv_N_m3 = 9e10\nf0_Pa_m = 55000\nrock_friction_deg = 24\n%s = %s\n' "$key" "$value" > "$out/truth.toml"
+  for k in 1 2; do
+    peak=$([ $k = 1 ] && echo 30 || echo 50)
+    "$ballast" make-recording --config "$out/truth.toml" --count 150 --peak-force ${peak}kN --seed $((300 + k)) \
+      --noise-seed $((300 + k)) --out "$out/rec_${peak}kN.csv" > /dev/null
+  done
+  cat > "$out/calib.toml" <<EOT
+[calibration]
+rock_count = 150
+pack_cache = "$out/packs"
+[[recording]]
+file = "rec_30kN.csv"
+peak_force_N = 30000
+[[recording]]
+file = "rec_50kN.csv"
+peak_force_N = 50000
+[[parameter]]
+key = "rock_kv_N_m3"
+min = 3e10
+max = 6e11
+scale = "log"
+[[parameter]]
+key = "f0_Pa_m"
+min = 25000
+max = 200000
+scale = "log"
+[[parameter]]
+key = "rock_friction_deg"
+min = 12
+max = 40
+EOT
+fi
+start=$EPOCHREALTIME
+"$ballast" diagnose --config "$out/calib.toml" --out "$out/dg" > "$out/diagnose.log"
+wall=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f", b - a }')
+grep -E '^(screen|verdict)' "$out/diagnose.log"
+python3 - "$out/dg/diagnosis.json" "$wall" <<'EOT'
 import json, sys
 j = json.load(open(sys.argv[1]))
 for p in j["baseline_parameters"]:
     print("baseline %s %.3g [%.3g, %.3g]" % (p["key"], p["best"], p["lo95"], p["hi95"]))
 for ph in j["located"]["phases"]:
     print("phase %-15s p %.3g%s" % (ph["phase"], ph["p_value"], " significant" if ph["significant"] else ""))
+for r in j.get("refits", []):
+    print("refit %-20s chi2 drop %.3g, %d runs" % (r["candidate"], r["chi2_drop"], r["runs"]))
+t = j.get("timing", {})
+print("wall %s s%s" % (sys.argv[2], "".join(", %s %s" % (k, v) for k, v in t.items() if not isinstance(v, (dict, list)))))
 EOT
 echo "results in $out"

@@ -203,6 +203,8 @@ int run(Args& args) {
   }
   const sim::TaskRunner inner = mpi.active() ? mpi.runner(threads, task) : campaign::local_runner(threads, task);
   std::deque<std::unique_ptr<campaign::Journal>> journals;
+  // The runs each stage made (a journal's replays are not runs): diagnosis.json's timing.
+  auto runs_by_stage = std::make_shared<std::map<std::string, size_t>>();
   const sim::RunnerFactory factory = [&](const std::string& label, const sim::CalibrationProblem& p) -> sim::TaskRunner {
     // The model of problem p: the candidate whose parameter it frees beyond the base's.
     std::string model;
@@ -212,8 +214,10 @@ int run(Args& args) {
     fs::create_directories(dir + "/" + label);
     const std::string path = dir + "/" + label + "/journal.jsonl";
     journals.push_back(std::make_unique<campaign::Journal>(path, p.fingerprint(), fs::exists(path)));
-    const sim::TaskRunner tagged = [inner, model](const std::vector<sim::EvaluationTask>& tasks, std::vector<sim::EvaluationResult>& results,
-                                                  const std::function<void(size_t)>& done) {
+    const sim::TaskRunner tagged = [inner, model, runs_by_stage, label](const std::vector<sim::EvaluationTask>& tasks,
+                                                                         std::vector<sim::EvaluationResult>& results,
+                                                                         const std::function<void(size_t)>& done) {
+      (*runs_by_stage)[label] += tasks.size();
       std::vector<sim::EvaluationTask> t = tasks;
       for (auto& x : t) x.model = model;
       inner(t, results, done);
@@ -233,7 +237,11 @@ int run(Args& args) {
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   mpi.stop();
-  const nlohmann::json timing = {{"wall_s", wall}, {"threads_rank0", threads}, {"mpi_ranks", mpi.size()}};
+  size_t runs = 0;
+  for (const auto& [stage, n] : *runs_by_stage) runs += n;
+  const nlohmann::json timing = {{"wall_s", wall}, {"threads_rank0", threads}, {"mpi_ranks", mpi.size()}, {"runs", runs},
+                                 {"runs_by_stage", *runs_by_stage},
+                                 {"runs_note", "simulations run by this invocation, per stage folder (a journal's replays are not counted)"}};
   output::write_calibration_outputs(dir + "/baseline", base, d.baseline, BALLAST_VERSION, timing);
   for (const auto& [c, r] : d.refits)
     output::write_calibration_outputs(dir + "/refit_" + c.name, sim::with_candidate(base, c), r, BALLAST_VERSION, timing);
@@ -257,7 +265,7 @@ int run(Args& args) {
     }
   std::printf("verdict: %s%s; misfit chi2/dof %.3g before, %.3g after\n", d.verdict.c_str(),
               d.mechanism.empty() ? "" : (" (" + d.mechanism + ")").c_str(), d.misfit_before, d.misfit_after);
-  std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s)\n", dir.c_str(), wall);
+  std::printf("wrote %s/diagnosis.json, report.html, baseline/ (%.0f s, %zu runs)\n", dir.c_str(), wall, runs);
   return 0;
 }
 

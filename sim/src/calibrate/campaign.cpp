@@ -407,7 +407,7 @@ CampaignResult Campaign::run() {
     for (auto seed : p_.seeds) m << " " << seed;
     m << ") taken over from " << prior_->from << " into the response surface"
       << (prior_->scatter_cov.empty() ? "" : ", with its scatter between packs (" + std::to_string(prior_->scatter_packs) + " packs)")
-      << "; the design covers part of the box";
+      << (prior_->design_lo.empty() ? "" : "; the design covers the box left open there");
     notices_.push_back(m.str());
   }
   if (!p_.start_points.empty()) {
@@ -418,7 +418,7 @@ CampaignResult Campaign::run() {
     }
     run_points("start", units);
   }
-  // 1. Design over the whole box.
+  // 1. Design over the whole box (or the box a prior campaign left open).
   run_points("design", stats::maximin_lhs(static_cast<size_t>(design_n(p_)), design_box, 0x5eed0001));
   stats::Surrogate s = fit(nullptr);
   Posterior post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 101);

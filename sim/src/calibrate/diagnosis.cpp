@@ -563,9 +563,10 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     e["chi2_under_baseline_noise"] = d.refit_scores[k].chi2;
     e["chi2_from"] = d.refit_scores[k].from;
     e["null_value"] = c.null_same_as.empty() ? nlohmann::json(c.null_value) : nlohmann::json(c.null_same_as);
-    e["runs"] = 0;
+    size_t runs = 0;  // its own (a refit continuing the baseline took over the baseline's points, its start among them)
     for (const auto& pt : r.points)
-      if (pt.stage.rfind("baseline", 0) != 0 && pt.stage != "start") e["runs"] = e["runs"].get<size_t>() + pt.runs.size();
+      if (!d.refits_from_baseline || (pt.stage.rfind("baseline", 0) != 0 && pt.stage != "start")) runs += pt.runs.size();
+    e["runs"] = runs;
     j["refits"].push_back(e);
     if (name == d.mechanism) j["answer"] = e;
   }

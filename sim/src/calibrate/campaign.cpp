@@ -235,6 +235,7 @@ class Campaign {
     return v;
   }
   Eigen::MatrixXd sigma(bool with_surrogate) const;
+  void measure_tails(const Eigen::MatrixXd& packs, double shrinkage);
   stats::Surrogate fit(const Box* within);
   double best_so_far() const;
 
@@ -257,7 +258,43 @@ class Campaign {
   std::string stage_;
   std::chrono::steady_clock::time_point t0_;
   std::vector<std::string> notices_;
+  std::vector<CampaignResult::Tails> tails_;
 };
+
+void Campaign::measure_tails(const Eigen::MatrixXd& packs, double shrinkage) {
+  if (packs.rows() < 4) return;
+  // Recordings whose features are column for column the same runs' (one peak) form one group.
+  std::vector<std::vector<size_t>> cols(p_.recordings.size());
+  for (size_t f = 0; f < nf_; ++f) cols[recording_of_[f]].push_back(f);
+  std::vector<bool> done(p_.recordings.size(), false);
+  for (size_t a = 0; a < cols.size(); ++a) {
+    if (done[a] || cols[a].empty()) continue;
+    CampaignResult::Tails t;
+    for (size_t b = a; b < cols.size(); ++b) {
+      bool same = !done[b] && cols[b].size() == cols[a].size();
+      for (size_t k = 0; same && k < cols[a].size(); ++k)
+        same = packs.col(static_cast<Eigen::Index>(cols[a][k])) == packs.col(static_cast<Eigen::Index>(cols[b][k]));
+      if (same) done[b] = true, t.recordings.push_back(b);
+    }
+    Eigen::MatrixXd x(packs.rows(), static_cast<Eigen::Index>(cols[a].size()));
+    for (size_t k = 0; k < cols[a].size(); ++k) x.col(static_cast<Eigen::Index>(k)) = packs.col(static_cast<Eigen::Index>(cols[a][k]));
+    const stats::HeavyTailedScatter h = stats::heavy_tailed_scatter(x, shrinkage);
+    t.nu = h.nu;
+    t.loo_gain = h.loo_log_likelihood - h.gaussian_loo_log_likelihood;
+    tails_.push_back(t);
+  }
+  double worst_nu = std::numeric_limits<double>::infinity(), gain = 0;
+  for (const auto& t : tails_)
+    if (t.loo_gain > 10 && t.nu < worst_nu) worst_nu = t.nu, gain = t.loo_gain;
+  if (std::isfinite(worst_nu)) {
+    std::ostringstream m;
+    m.precision(2);
+    m << "the scatter between packs is heavy-tailed (a multivariate t with " << worst_nu << " degrees of freedom predicts left-out packs "
+      << "better than a Gaussian by " << gain << " in log-likelihood): most packs lie closer together than C's standard deviations "
+      << "say, now and then one far off, so the Gaussian misfit judges a typical recording leniently (chi2/dof below 1)";
+    notices_.push_back(m.str());
+  }
+}
 
 
 void Campaign::run_points(const std::string& stage, const std::vector<std::vector<double>>& units,
@@ -448,6 +485,7 @@ CampaignResult Campaign::run() {
     scatter_ = c.cov;
     shrinkage_ = c.intensity;
     scatter_packs_ = c.samples;
+    measure_tails(x, c.intensity);
     if (c.intensity > 0.5) {
       std::ostringstream m;
       m.precision(2);
@@ -580,6 +618,7 @@ CampaignResult Campaign::run() {
   }
   out.shrinkage = shrinkage_;
   out.scatter_packs = scatter_packs_;
+  out.tails = tails_;
   // A thousand posterior draws for the pair plots, and the boxes.
   {
     const size_t n = 1000;

@@ -186,6 +186,107 @@ ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<i
   return out;
 }
 
+namespace {
+// The correlations of S shrunk by lam towards zero, its variances kept.
+Eigen::MatrixXd shrink_correlations(const Eigen::MatrixXd& S, double lam) {
+  Eigen::MatrixXd out = (1.0 - lam) * S;
+  out.diagonal() = S.diagonal();
+  return out;
+}
+
+// EM for a multivariate t with ν degrees of freedom (infinity: the Gaussian's one step), the scale's
+// correlations shrunk by lam at every step.
+void t_em(const Eigen::MatrixXd& z, double nu, double lam, Eigen::VectorXd& mu, Eigen::MatrixXd& P) {
+  const Eigen::Index n = z.rows(), d = z.cols();
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
+  for (int it = 0; it < 200; ++it) {
+    mu = (z.transpose() * w) / w.sum();
+    const Eigen::MatrixXd c = z.rowwise() - mu.transpose();
+    P = shrink_correlations(c.transpose() * w.asDiagonal() * c / static_cast<double>(n - 1), lam);
+    if (std::isinf(nu)) return;
+    const Eigen::LLT<Eigen::MatrixXd> llt(P);
+    const Eigen::MatrixXd y = llt.matrixL().solve(c.transpose());
+    Eigen::VectorXd next(n);
+    for (Eigen::Index k = 0; k < n; ++k) next[k] = (nu + static_cast<double>(d)) / (nu + y.col(k).squaredNorm());
+    const double change = (next - w).cwiseAbs().maxCoeff();
+    w = next;
+    if (change < 1e-10) break;
+  }
+  mu = (z.transpose() * w) / w.sum();
+  const Eigen::MatrixXd c = z.rowwise() - mu.transpose();
+  P = shrink_correlations(c.transpose() * w.asDiagonal() * c / static_cast<double>(n - 1), lam);
+}
+
+// log density of a multivariate t (ν; infinity: Gaussian) at Mahalanobis distance q with log det of
+// the scale logdet, in d dimensions.
+double t_log_density(double q, double logdet, double d, double nu) {
+  if (std::isinf(nu)) return -0.5 * (q + logdet + d * std::log(2.0 * M_PI));
+  return std::lgamma(0.5 * (nu + d)) - std::lgamma(0.5 * nu) - 0.5 * d * std::log(nu * M_PI) - 0.5 * logdet -
+         0.5 * (nu + d) * std::log1p(q / nu);
+}
+}  // namespace
+
+HeavyTailedScatter heavy_tailed_scatter(const Eigen::MatrixXd& x, double shrinkage) {
+  const Eigen::Index n = x.rows(), d = x.cols();
+  if (n < 4 || d < 1) throw std::invalid_argument("heavy_tailed_scatter: expected at least 4 samples of at least 1 feature");
+  // Standardised columns; a column without spread gets a tiny variance (it adds the same to every ν).
+  const Eigen::VectorXd mean = x.colwise().mean().transpose();
+  Eigen::VectorXd sd(d);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (Eigen::Index j = 0; j < d; ++j) {
+    sd[j] = std::sqrt((x.col(j).array() - mean[j]).square().sum() / static_cast<double>(n - 1));
+    if (sd[j] > 0) smallest = std::min(smallest, sd[j]);
+  }
+  if (!std::isfinite(smallest)) smallest = 1.0;
+  Eigen::MatrixXd z(n, d);
+  for (Eigen::Index j = 0; j < d; ++j) {
+    if (!(sd[j] > 0)) sd[j] = 1e-3 * smallest;
+    z.col(j) = (x.col(j).array() - mean[j]) / sd[j];
+  }
+  auto floored = [&](Eigen::MatrixXd P) {
+    for (Eigen::Index j = 0; j < d; ++j) P(j, j) = std::max(P(j, j), 1e-6);
+    return P;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> nus = {1, 1.5, 2, 3, 4, 6, 8, 12, 20, 40, inf};
+  std::vector<double> cs;
+  for (int i = 0; i < 50; ++i) cs.push_back(0.03 * std::pow(4.0 / 0.03, i / 49.0));
+  const double dd = static_cast<double>(d), inflate = 1.0 + 1.0 / static_cast<double>(n - 1);
+  HeavyTailedScatter out;
+  out.samples = static_cast<int>(n);
+  out.loo_log_likelihood = out.gaussian_loo_log_likelihood = -inf;
+  double best_c = 1.0;
+  for (double nu : nus) {
+    // Each left-out sample's Mahalanobis distance and log det under the others' fit (scale factor 1).
+    std::vector<double> q(static_cast<size_t>(n)), logdet(static_cast<size_t>(n));
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::MatrixXd rest(n - 1, d);
+      for (Eigen::Index i = 0, r = 0; i < n; ++i)
+        if (i != k) rest.row(r++) = z.row(i);
+      Eigen::VectorXd mu;
+      Eigen::MatrixXd P;
+      t_em(rest, nu, shrinkage, mu, P);
+      const Eigen::LLT<Eigen::MatrixXd> llt(floored(P) * inflate);
+      const Eigen::MatrixXd L = llt.matrixL();
+      q[static_cast<size_t>(k)] = L.triangularView<Eigen::Lower>().solve(z.row(k).transpose() - mu).squaredNorm();
+      logdet[static_cast<size_t>(k)] = 2.0 * L.diagonal().array().log().sum();
+    }
+    for (double c : cs) {
+      double ll = 0;
+      for (size_t k = 0; k < q.size(); ++k) ll += t_log_density(q[k] / c, logdet[k] + dd * std::log(c), dd, nu);
+      if (ll > out.loo_log_likelihood) out.loo_log_likelihood = ll, out.nu = nu, best_c = c;
+      if (std::isinf(nu)) out.gaussian_loo_log_likelihood = std::max(out.gaussian_loo_log_likelihood, ll);
+    }
+  }
+  Eigen::VectorXd mu;
+  Eigen::MatrixXd P;
+  t_em(z, out.nu, shrinkage, mu, P);
+  P = floored(P) * best_c;
+  out.mean = mean + sd.cwiseProduct(mu);
+  out.scale = sd.asDiagonal() * P * sd.asDiagonal();
+  return out;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());

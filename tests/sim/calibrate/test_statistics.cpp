@@ -194,3 +194,64 @@ TEST_CASE("box-constrained least squares finds the minimum a fine search of the 
   CHECK(x[0] == Approx(ols[0]));
   CHECK(x[1] == Approx(ols[1]));
 }
+
+namespace {
+// n samples of d correlated features (correlation rho between any two, sd 1 + 0.5 j), each drawn from a
+// multivariate t with nu degrees of freedom (infinity: Gaussian): a Gaussian over sqrt(a Gamma).
+Eigen::MatrixXd t_samples(SplitMix& rng, int n, int d, double rho, double nu) {
+  auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
+  auto gamma_half = [&](double k) {  // Gamma(k / 2, scale 2 / k) for whole k: a chi-square over k
+    double s = 0;
+    for (int i = 0; i < static_cast<int>(k); ++i) s += std::pow(normal(), 2);
+    return s / k;
+  };
+  Eigen::MatrixXd x(n, d);
+  for (int i = 0; i < n; ++i) {
+    const double common = normal(), tau = std::isinf(nu) ? 1.0 : gamma_half(nu);
+    for (int j = 0; j < d; ++j) x(i, j) = (1.0 + 0.5 * j) * (std::sqrt(rho) * common + std::sqrt(1 - rho) * normal()) / std::sqrt(tau);
+  }
+  return x;
+}
+}  // namespace
+
+TEST_CASE("heavy-tailed scatter: 16 packs from a t with 2 degrees of freedom are told from Gaussian ones", "[sim][calibrate]") {
+  // The calibration's case: 16 packs, 8 travels of one recording, strongly correlated. Leave-one-out
+  // prediction chooses nu: small for t samples, large (or the Gaussian) for Gaussian samples, and the
+  // t's gain over the Gaussian (in log-likelihood of the left-out packs) is large only for the former.
+  SplitMix rng(2027);
+  int small_nu_t = 0, large_nu_gauss = 0, gain_t = 0, gain_gauss = 0;
+  std::string table;
+  const int trials = 10;
+  for (int k = 0; k < trials; ++k) {
+    const auto t = heavy_tailed_scatter(t_samples(rng, 16, 8, 0.8, 2.0), 0.1);
+    const auto g = heavy_tailed_scatter(t_samples(rng, 16, 8, 0.8, INFINITY), 0.1);
+    small_nu_t += t.nu <= 4;
+    large_nu_gauss += g.nu >= 6;
+    gain_t += t.loo_log_likelihood - t.gaussian_loo_log_likelihood > 8;
+    gain_gauss += g.loo_log_likelihood - g.gaussian_loo_log_likelihood > 8;
+    table += "t2: nu " + std::to_string(t.nu) + " gain " + std::to_string(t.loo_log_likelihood - t.gaussian_loo_log_likelihood) +
+             "; gaussian: nu " + std::to_string(g.nu) + " gain " + std::to_string(g.loo_log_likelihood - g.gaussian_loo_log_likelihood) + "\n";
+    CHECK(t.loo_log_likelihood >= t.gaussian_loo_log_likelihood);  // the Gaussian is one of the choices
+  }
+  INFO(table);
+  CHECK(small_nu_t >= 8);
+  CHECK(large_nu_gauss >= 8);
+  CHECK(gain_t >= 8);
+  CHECK(gain_gauss <= 1);
+}
+
+TEST_CASE("heavy-tailed scatter: from many Gaussian samples its scale is their covariance", "[sim][calibrate]") {
+  SplitMix rng(99);
+  const Eigen::MatrixXd x = t_samples(rng, 400, 4, 0.5, INFINITY);
+  const auto h = heavy_tailed_scatter(x, 0.0);
+  INFO("nu " << h.nu);
+  CHECK(h.nu >= 12);
+  const double f = std::isinf(h.nu) ? 1.0 : h.nu / (h.nu - 2.0);  // the t's covariance over its scale
+  for (int j = 0; j < 4; ++j) {
+    const double truth = std::pow(1.0 + 0.5 * j, 2);
+    CHECK(h.scale(j, j) * f == Approx(truth).epsilon(0.2));
+    CHECK(h.mean[j] == Approx(0.0).margin(0.25 * (1.0 + 0.5 * j)));
+  }
+  CHECK(h.scale(0, 3) * f / std::sqrt(h.scale(0, 0) * h.scale(3, 3) * f * f) == Approx(0.5).margin(0.1));
+  CHECK_THROWS(heavy_tailed_scatter(Eigen::MatrixXd::Zero(3, 2), 0.0));
+}

@@ -62,6 +62,16 @@ nlohmann::json calibration_json(const sim::CalibrationProblem& p, const sim::Cam
                                       {"surrogate_sd", r.surrogate_sd[f]}});
   j["noise"]["scatter_packs"] = r.scatter_packs;
   j["noise"]["correlation_shrinkage"] = r.shrinkage;
+  for (const auto& t : r.tails) {
+    nlohmann::json names = nlohmann::json::array();
+    for (size_t k : t.recordings) names.push_back("r" + std::to_string(k + 1));
+    j["noise"]["tails"].push_back({{"recordings", names}, {"nu", std::isinf(t.nu) ? nlohmann::json("inf") : nlohmann::json(t.nu)},
+                                   {"loo_gain", t.loo_gain}});
+  }
+  j["noise"]["tails_note"] =
+      "per group of recordings whose features are the same runs': the degrees of freedom of a multivariate t fitted to the "
+      "packs at the scatter point, chosen by leave-one-out prediction, and its gain in log-likelihood of the left-out packs "
+      "over the best Gaussian's (Gaussian packs give a few units); reported, not used by the misfit (Gaussian with C)";
   j["noise"]["model"] =
       "Sigma = C per recording (its pack is another pack) + C / n_seeds (the seed mean's own error, shared by all "
       "recordings) + sensor noise + the response surface's leave-one-out error (posterior only); C = covariance "

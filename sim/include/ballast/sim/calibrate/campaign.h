@@ -68,6 +68,16 @@ struct CampaignResult {
   std::vector<double> sensor_sd, surrogate_sd;
   std::vector<double> noise_covariance;     // Σ of a real run's seed mean (row-major, no surrogate term)
   std::vector<double> scatter_cov;          // C, the scatter between packs (row-major)
+  // The scatter's tails, measured at the scatter point per group of recordings whose features are
+  // the same runs' (stats::heavy_tailed_scatter on the group's features): the t's degrees of
+  // freedom chosen by leave-one-out prediction and its gain in log-likelihood over the Gaussian's.
+  // Reported, not used: the misfit's likelihood is Gaussian with C (docs/calibrate.md, "What C does
+  // not capture").
+  struct Tails {
+    std::vector<size_t> recordings;  // indices into the problem's recordings
+    double nu = 0.0, loo_gain = 0.0;
+  };
+  std::vector<Tails> tails;
   double shrinkage = 0.0;
   int scatter_packs = 0;
   nlohmann::json misfit;                    // by phase and in total at the best fit: chi2, dof, p-value

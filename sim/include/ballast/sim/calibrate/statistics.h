@@ -65,6 +65,25 @@ struct ShrunkCovariance {
 // of one recording share a pack, those of two recordings only the seed mean); all pairs are shrunk alike.
 ShrunkCovariance shrunk_covariance(const Eigen::MatrixXd& x, const std::vector<int>& block = {});
 
+// The scatter between packs as a multivariate t (heavy tails: most packs close together, now and then
+// one far off, as a layer that gives way): mean, scale matrix Ψ (its correlations shrunk by
+// `shrinkage`, as shrunk_covariance's) and degrees of freedom ν. ν and the scale's size are chosen by
+// leave-one-out prediction: each sample is predicted by the t fitted (EM) to the others, with its
+// scale times c (1 + 1/(n - 1)), and (ν, c) maximise the sum of the left-out samples' log densities
+// over ν in {1, 1.5, 2, 3, 4, 6, 8, 12, 20, 40, ∞} (∞: the Gaussian) and c on a geometric grid
+// 0.03-4. That sum for the best Gaussian is kept beside it: their difference says how much the tails
+// matter. Needs n >= 4 samples; features without spread get the floor of the others' smallest
+// variance times 1e-6.
+struct HeavyTailedScatter {
+  double nu = 0.0;                     // the degrees of freedom (infinity: Gaussian)
+  Eigen::VectorXd mean;
+  Eigen::MatrixXd scale;               // Ψ, in the samples' units (covariance Ψ ν / (ν - 2) for ν > 2)
+  double loo_log_likelihood = 0.0;     // at the chosen ν and c
+  double gaussian_loo_log_likelihood = 0.0;
+  int samples = 0;
+};
+HeavyTailedScatter heavy_tailed_scatter(const Eigen::MatrixXd& x, double shrinkage);
+
 // The median (the mean of the middle two for an even count); NaN for none.
 double median(std::vector<double> v);
 

@@ -283,9 +283,11 @@ void Campaign::measure_tails(const Eigen::MatrixXd& packs, double shrinkage) {
     t.loo_gain = h.loo_log_likelihood - h.gaussian_loo_log_likelihood;
     tails_.push_back(t);
   }
+  // Heavy: nu <= 3 with a gain above 10 (Gaussian samples of the small device's size and correlation
+  // show that in about 1 % of cases, its packs in 49 of 52; docs/calibrate.md).
   double worst_nu = std::numeric_limits<double>::infinity(), gain = 0;
   for (const auto& t : tails_)
-    if (t.loo_gain > 10 && t.nu < worst_nu) worst_nu = t.nu, gain = t.loo_gain;
+    if (t.loo_gain > 10 && t.nu <= 3 && t.nu < worst_nu) worst_nu = t.nu, gain = t.loo_gain;
   if (std::isfinite(worst_nu)) {
     std::ostringstream m;
     m.precision(2);

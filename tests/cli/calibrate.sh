@@ -22,6 +22,17 @@ EOF
   --samples 1500 --out "$tmp/rec/lab_8kN.csv" > "$tmp/make.log" || fail "make-recording: $(cat "$tmp/make.log")"
 [ -s "$tmp/rec/lab_8kN.truth.json" ] || fail "no answer key beside the recording"
 grep -q '^time \[s\];displacement \[mm\];force \[kN\]$' "$tmp/rec/lab_8kN.csv" || fail "recording header"
+# The recording holds its peak (the press logs where it reverses): its largest force is the run's peak
+# within the sensor noise (15 N), and the even samples are all there besides.
+python3 - "$tmp/rec/lab_8kN.csv" "$tmp/rec/lab_8kN.truth.json" <<'EOT' || fail "the recording's peak (above)"
+import json, sys
+rows = [l.strip().split(";") for l in open(sys.argv[1]) if l[0].isdigit()]
+force_N = [1e3 * float(r[2].replace(",", ".")) for r in rows]
+truth = json.load(open(sys.argv[2]))
+peak = truth["result"]["peak_force_N"]
+assert abs(max(force_N) - peak) < 100, (max(force_N), peak)
+assert len(rows) in (truth["samples"], truth["samples"] + 1), (len(rows), truth["samples"])
+EOT
 
 cat > "$tmp/calib.toml" <<EOF
 [calibration]

@@ -131,9 +131,13 @@ bool LoadTest::iterate() {
       << 1e3 * d << " mm)";
     throw InputError(m.str());
   }
-  if (before == Phase::load && ctl_.phase() != Phase::load)
+  const bool reversed = before == Phase::load && ctl_.phase() != Phase::load;
+  if (reversed)
     for (RunObserver* ob : observers_) ob->moment(sim, "peak");
-  if (k_ % o_.record_every == 0 && record({w.time_s, d, ctl_.crosshead_m(d, f), f, ctl_.phase(), static_cast<int>(n_events())}))
+  // The reversal is always a sample too: the force that reached the target can last fewer steps than
+  // record_every (a force chain forming after a break), and a curve without it falls short of its peak.
+  if ((reversed || k_ % o_.record_every == 0) &&
+      record({w.time_s, d, ctl_.crosshead_m(d, f), f, ctl_.phase(), static_cast<int>(n_events())}))
     return finish(true);
   const std::size_t seen = n_events();
   // Rate-dependent laws run on the laboratory's clock for the segment the controller is in.

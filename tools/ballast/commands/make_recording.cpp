@@ -102,15 +102,30 @@ int run(Args& args) {
       << ", peak " << s.peak_forces_N.front() << " N, force noise sd " << force_noise_N << " N, displacement noise sd "
       << disp_noise_mm << " mm, " << samples << " samples; the answer key is beside it (.truth.json)\n";
   csv << "time [s]" << delim << "displacement [" << length_unit << "]" << delim << "force [" << force_unit << "]\n";
-  size_t j = 0;
-  for (long i = 0; i < samples; ++i) {
-    const double t = t_start + (t_end - t_start) * double(i) / double(samples - 1);
-    while (j + 2 < c.size() && c[j + 1].lab_time_s < t) ++j;
-    const double span = c[j + 1].lab_time_s - c[j].lab_time_s;
-    const double a = span > 0 ? std::clamp((t - c[j].lab_time_s) / span, 0.0, 1.0) : 0.0;
+  // Besides the even samples, the press logs the point where its controller reverses (the peak
+  // force): the simulated force can spike there for less than a sampling interval (a force chain
+  // after a break), and a recording without it would fall short of its target.
+  size_t peak = 0;
+  for (size_t k = 1; k < c.size(); ++k)
+    if (c[k].force_N > c[peak].force_N) peak = k;
+  auto write = [&](double t, size_t j, double a) {
     const double d = c[j].crosshead_m + a * (c[j + 1].crosshead_m - c[j].crosshead_m) + 1e-3 * disp_noise_mm * gaussian(rng);
     const double f = c[j].force_N + a * (c[j + 1].force_N - c[j].force_N) + force_noise_N * gaussian(rng);
     csv << number_text(t, comma) << delim << number_text(d * to_length, comma) << delim << number_text(f * to_force, comma) << "\n";
+  };
+  size_t j = 0;
+  bool peak_written = peak + 1 >= c.size();  // a curve ending at its peak has it as its last sample
+  for (long i = 0; i < samples; ++i) {
+    const double t = t_start + (t_end - t_start) * double(i) / double(samples - 1);
+    if (!peak_written && t > c[peak].lab_time_s) {
+      write(c[peak].lab_time_s, peak, 0.0);
+      peak_written = true;
+    }
+    while (j + 2 < c.size() && c[j + 1].lab_time_s < t) ++j;
+    const double span = c[j + 1].lab_time_s - c[j].lab_time_s;
+    const double a = span > 0 ? std::clamp((t - c[j].lab_time_s) / span, 0.0, 1.0) : 0.0;
+    if (t == c[peak].lab_time_s) peak_written = true;
+    write(t, j, a);
   }
   nlohmann::json truth;
   truth["made_by"] = "ballast make-recording " BALLAST_VERSION;
@@ -120,6 +135,7 @@ int run(Args& args) {
   truth["force_noise_sd_N"] = force_noise_N;
   truth["displacement_noise_sd_mm"] = disp_noise_mm;
   truth["samples"] = samples;
+  truth["samples_note"] = "evenly in the laboratory's time, and the peak force's sample besides (where the press reverses)";
   truth["lab_speed_m_s"] = s.lab_speed();
   truth["time_column"] = "laboratory seconds: simulated time x plate speed / lab_speed_m_s, segment by segment";
   truth["noise_seed"] = noise_seed;
@@ -154,8 +170,8 @@ const Command kMakeRecording{
     "\n"
     "Fills the Hummel tube with its own packing seed, loads it to the peak force and unloads (the\n"
     "[hummel] settings of --config, e.g. non-default rock_kv_N_m3, f0_Pa_m, rock_friction_deg), then\n"
-    "writes the curve as a press would: samples evenly in time with Gaussian sensor noise, in the lab's\n"
-    "units and delimiter. The time column is the laboratory's: the simulated press runs plate_speed_m_s,\n"
+    "writes the curve as a press would: samples evenly in time and the peak, where the press reverses,\n"
+    "with Gaussian sensor noise, in the lab's units and delimiter. The time column is the laboratory's: the simulated press runs plate_speed_m_s,\n"
     "the laboratory's lab_speed_m_s ([hummel], unset: 2 mm/min). FILE.truth.json beside it is the answer\n"
     "key (every setting, seeds, noise).\n"
     "  --config FILE              a TOML file with a [hummel] table (docs/config.md)\n"
@@ -164,7 +180,7 @@ const Command kMakeRecording{
     "  --count N | --shapes SET   rocks generated (150) or these rocks\n"
     "  --force-noise-N SD         force sensor noise sd (20 N)\n"
     "  --displacement-noise-mm SD displacement sensor noise sd (0.005 mm)\n"
-    "  --samples N                samples over the whole test (2000)\n"
+    "  --samples N                samples evenly over the whole test (2000), the peak's besides\n"
     "  --noise-seed S             the noise's seed (1)\n"
     "  --units mm,kN|m,N|mm,N     columns' units (mm,kN)\n"
     "  --delimiter semicolon|comma|tab   (semicolon, with decimal commas)\n"

@@ -1,7 +1,7 @@
 // Driving a plate through a test program and recording the curve: the loop that the Hummel test and
 // the single-rock crush test share. The plate controller (control/plate_controller.h) moves the
-// plate; the curve is sampled every `record_every` steps; every break is recorded with the plate's
-// travel and force.
+// plate; the curve is sampled every `record_every` steps, at the reversal (the peak) and at the end;
+// every break is recorded with the plate's travel and force.
 #pragma once
 #include <cstdint>
 #include <limits>

@@ -284,7 +284,7 @@ void Campaign::measure_tails(const Eigen::MatrixXd& packs, double shrinkage) {
     tails_.push_back(t);
   }
   // Heavy: nu <= 3 with a gain above 10 (Gaussian samples of the small device's size and correlation
-  // show that in about 1 % of cases, its packs in 49 of 52; docs/calibrate.md).
+  // show that in 3 of 300 cases, its packs in 57 of 60 groups; docs/calibrate.md).
   double worst_nu = std::numeric_limits<double>::infinity(), gain = 0;
   for (const auto& t : tails_)
     if (t.loo_gain > 10 && t.nu <= 3 && t.nu < worst_nu) worst_nu = t.nu, gain = t.loo_gain;

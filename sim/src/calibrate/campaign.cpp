@@ -607,6 +607,7 @@ CampaignResult Campaign::run() {
         "between packs, the seed mean's own error, sensor noise); dof = features - free parameters in total, features per phase";
   }
   out.points = points_;
+  out.taken_over = prior_ ? prior_->points.size() : 0;
   out.recording_features.assign(y_rec_.data(), y_rec_.data() + nf_);
   for (size_t f = 0; f < nf_; ++f) {
     out.scatter_sd.push_back(std::sqrt(scatter_(f, f)));

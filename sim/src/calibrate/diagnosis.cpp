@@ -21,8 +21,8 @@ std::vector<Candidate> hummel_candidates() {
        {}, {"frame_stiffness_N_m", 2e6, 2e9, true}, 2e7, 2e9, ""},
       {"wall_friction", "rock-steel friction of the tube and plate distinct from rock-rock friction",
        {}, {"rock_steel_friction_deg", 2.0, 45.0, false}, 10.0, 0.0, "rock_friction_deg"},
-      {"weibull_strength", "rock strengths scattered by a Weibull law around f0 / r_eq",
-       {{"crush_criterion", "weibull"}}, {"weibull_m", 1.5, 30.0, true}, 3.0, 30.0, ""},
+      {"weibull_strength", "rock strengths scattered by a Weibull factor of median 1 around the seed's f0 / r_eq",
+       {{"crush_criterion", "weibull-scatter"}}, {"weibull_m", 1.5, 30.0, true}, 3.0, 30.0, ""},
       {"size_effect", "strength scales as f0 / r_eq^alpha (the seed's law is alpha = 1)",
        {{"crush_criterion", "size-effect"}}, {"size_effect_alpha", 0.0, 2.5, false}, 1.6, 1.0, ""},
       {"contact_plasticity", "elasto-plastic normal contacts: unloading stiffer than loading, plastic overlap kept",
@@ -564,8 +564,7 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     e["chi2_from"] = d.refit_scores[k].from;
     e["null_value"] = c.null_same_as.empty() ? nlohmann::json(c.null_value) : nlohmann::json(c.null_same_as);
     size_t runs = 0;  // its own (a refit continuing the baseline took over the baseline's points, its start among them)
-    for (const auto& pt : r.points)
-      if (!d.refits_from_baseline || (pt.stage.rfind("baseline", 0) != 0 && pt.stage != "start")) runs += pt.runs.size();
+    for (size_t k = r.taken_over; k < r.points.size(); ++k) runs += r.points[k].runs.size();
     e["runs"] = runs;
     j["refits"].push_back(e);
     if (name == d.mechanism) j["answer"] = e;

@@ -21,6 +21,7 @@ MechanismCatalogue build() {
   c.rolling_laws.push_back(elastic_plastic_rolling_law());
   c.strength_laws.push_back(seed_strength_law());
   c.strength_laws.push_back(weibull_strength_law());
+  c.strength_laws.push_back(weibull_scatter_strength_law());
   c.strength_laws.push_back(mohr_coulomb_strength_law());
   c.strength_laws.push_back(size_effect_strength_law());
   // A key declared by two mechanisms is one parameter: they must agree on it.
@@ -121,14 +122,15 @@ void validate(const MechanismSettings& m) {
   const auto& strength = find(c.strength_laws, m.crush_criterion, "crush_criterion");
   for (const std::string& key : m.given) {
     if (uses(normal, key) || uses(rolling, key) || uses(strength, key)) continue;
-    std::string owner;
+    std::string owner;  // every mechanism that declares it
+    auto own = [&](const std::string& what, const std::string& name) { owner += (owner.empty() ? "" : " or ") + what + " = \"" + name + "\""; };
     for (const auto& e : c.normal_laws)
-      if (uses(e, key)) owner = "normal_law = \"" + e.name + "\"";
+      if (uses(e, key)) own("normal_law", e.name);
     for (const auto& e : c.rolling_laws)
-      if (uses(e, key)) owner = "rolling_law = \"" + e.name + "\"";
+      if (uses(e, key)) own("rolling_law", e.name);
     for (const auto& e : c.strength_laws)
-      if (uses(e, key)) owner = "crush_criterion = \"" + e.name + "\"";
-    throw InputError(key + ": set, but it belongs to " + owner + ", which is not chosen");
+      if (uses(e, key)) own("crush_criterion", e.name);
+    throw InputError(key + ": set, but it belongs to " + owner + ", none of which is chosen");
   }
   for (const auto& [key, v] : m.params) {
     const ParamSpec* p = c.param(key);

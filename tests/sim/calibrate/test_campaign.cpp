@@ -158,6 +158,7 @@ TEST_CASE("a campaign continuing another takes over its points and scatter, runs
     CHECK(scatter_runs == 0);
     CHECK(r.scatter_packs == a.scatter_packs);
     CHECK(r.points.size() == a.points.size() + 18);
+    CHECK(r.taken_over == a.points.size());
     cover_a += r.parameters[0].lo95 <= truth[0] && truth[0] <= r.parameters[0].hi95;
     cover_b += r.parameters[1].lo95 <= truth[1] && truth[1] <= r.parameters[1].hi95;
     c_undetermined += !r.parameters[2].determined;

@@ -102,6 +102,35 @@ TEST_CASE("Weibull strength: the failure probability of a rock population follow
   CHECK(s->strength_Pa(rock_body(2 * a, 5), uniaxial(1.0)) == Approx(s->strength_Pa(rock_body(a, 5), uniaxial(1.0)) / 2.0).epsilon(1e-12));
 }
 
+TEST_CASE("Weibull scatter: the seed's f0 / r_eq times a Weibull factor of median 1, the seed's law as m grows",
+          "[sim][mechanisms][strength]") {
+  const double f0 = 6e4, m = 3.0, a = 0.02;
+  const double r_eq = std::cbrt(3.0 / (4.0 * M_PI)) * a, median = f0 / r_eq;
+  const auto s = law("weibull-scatter", {{"f0_Pa_m", f0}, {"weibull_m", m}}, 7);
+  std::vector<double> strengths;
+  for (int id = 0; id < 4000; ++id) strengths.push_back(s->strength_Pa(rock_body(a, id), uniaxial(1.0)));
+  std::sort(strengths.begin(), strengths.end());
+  // Kolmogorov–Smirnov distance to F(s) = 1 - exp(-ln 2 (s / median)^m): below the 1 % critical value.
+  double ks = 0.0;
+  for (size_t i = 0; i < strengths.size(); ++i) {
+    const double F = 1.0 - std::exp(-std::log(2.0) * std::pow(strengths[i] / median, m));
+    ks = std::max({ks, std::abs(F - static_cast<double>(i) / strengths.size()), std::abs(F - (i + 1.0) / strengths.size())});
+  }
+  CHECK(ks < 1.63 / std::sqrt(4000.0));
+  CHECK(strengths[2000] == Approx(median).epsilon(0.03));
+  // The seed's size law at every quantile: a rock twice as large is half as strong.
+  CHECK(s->strength_Pa(rock_body(2 * a, 5), uniaxial(1.0)) == Approx(s->strength_Pa(rock_body(a, 5), uniaxial(1.0)) / 2.0).epsilon(1e-12));
+  // As m grows the seed's law: at m = 100 every one of 4000 rocks within -10 % .. +3 % of f0 / r_eq (the
+  // lowest quantile, about 1e-4, gives 0.91).
+  const auto stiff = law("weibull-scatter", {{"f0_Pa_m", f0}, {"weibull_m", 100.0}}, 7);
+  const auto seed = law("seed", {{"f0_Pa_m", f0}});
+  for (int id = 0; id < 4000; ++id) {
+    const double ratio = stiff->strength_Pa(rock_body(a, id), uniaxial(1.0)) / seed->strength_Pa(rock_body(a, id), uniaxial(1.0));
+    CHECK(ratio > 0.90);
+    CHECK(ratio < 1.03);
+  }
+}
+
 TEST_CASE("mechanism settings refuse a parameter of a mechanism that is not chosen, and values out of range",
           "[sim][mechanisms][config]") {
   MechanismSettings m;

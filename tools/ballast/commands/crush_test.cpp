@@ -46,8 +46,8 @@ int run(Args& args) {
   if (hold) s.hold_s = parse_number(*hold, "--hold");
   if (criterion) {
     const std::string c = *criterion;
-    if (c != "seed" && c != "weibull" && c != "mohr-coulomb" && c != "size-effect")
-      throw CliError("--criterion: expected seed, weibull, mohr-coulomb or size-effect, got '" + c + "'");
+    if (c != "seed" && c != "weibull" && c != "weibull-scatter" && c != "mohr-coulomb" && c != "size-effect")
+      throw CliError("--criterion: expected seed, weibull, weibull-scatter, mohr-coulomb or size-effect, got '" + c + "'");
     s.mechanisms.crush_criterion = c;
   }
   if (f0) s.mechanisms.set("f0_Pa_m", parse_number(*f0, "--f0"));
@@ -108,7 +108,7 @@ const Command kCrushTest{
     "  --max-displacement MM   load to this plate travel, mm (default: 60 % of the rock's height)\n"
     "  --max-force KN          ... or to this force, kN (off)\n"
     "  --hold S                hold the max force for S seconds before unloading (needs --max-force)\n"
-    "  --criterion C           seed | weibull | mohr-coulomb | size-effect (seed)\n"
+    "  --criterion C           seed | weibull | weibull-scatter | mohr-coulomb | size-effect (seed)\n"
     "  --f0 F                  seed strength constant, Pa m (7.5e4 = Yade's 7.5e7 Pa mm)\n"
     "  --min-size MM           rocks with r_eq below this never split, mm (3)\n"
     "  --kv K                  normal volumetric stiffness of rock and steel, N/m^3 (1e12; pair 5e11)\n"

@@ -82,9 +82,14 @@ nlohmann::json calibration_json(const sim::CalibrationProblem& p, const sim::Cam
   j["notices"] = r.notices;
   j["seeds"] = p.seeds;
   j["scatter_seeds"] = p.scatter_seeds;
-  j["runs"] = 0;
-  for (const auto& pt : r.points) j["runs"] = j["runs"].get<int>() + static_cast<int>(pt.runs.size());
+  size_t runs = 0, taken = 0;  // run here, and taken over from a prior campaign (a diagnosis's baseline)
+  for (size_t k = 0; k < r.points.size(); ++k) (k < r.taken_over ? taken : runs) += r.points[k].runs.size();
+  j["runs"] = runs;
   j["points"] = r.points.size();
+  if (r.taken_over > 0) {
+    j["points_taken_over"] = r.taken_over;
+    j["runs_taken_over"] = taken;
+  }
   j["search"] =
       "batch-synchronous: maximin Latin hypercube, scatter packs at the best point, Latin hypercube over the "
       "posterior's box, draws from the posterior, the mode; quadratic response surface per feature, posterior by "

@@ -62,6 +62,7 @@ struct CampaignResult {
   std::vector<ParameterEstimate> parameters;
   std::vector<std::vector<double>> correlation;
   std::vector<PointRecord> points;
+  size_t taken_over = 0;                    // the first points, taken over from a prior campaign (not run here)
   size_t best_point = 0;                    // the "best" stage's point in `points`
   std::vector<double> recording_features;   // y_rec, all recordings
   std::vector<double> scatter_sd;           // sqrt(diag C)

@@ -18,7 +18,7 @@ case "$device" in
   small) dev=$'sample_height_m = 0.06\ntube_height_m = 0.4\nfill_height_m = 0.15\n'; count=60; peaks=(8kN 12kN); peaks_N=(8000 12000) ;;
   *) echo "bench-calibrate: device must be default or small, got '$device'" >&2; exit 2 ;;
 esac
-truth_kv=9e10 truth_f0=55000 truth_phi=24
+. "$root/scripts/lib/three_parameters.sh"
 printf '[hummel]\n%srock_kv_N_m3 = %s\nf0_Pa_m = %s\nrock_friction_deg = %s\n' "$dev" $truth_kv $truth_f0 $truth_phi > "$out/truth.toml"
 covered=0 total=0
 for t in $(seq 1 "$trials"); do
@@ -40,21 +40,8 @@ peak_force_N = ${peaks_N[0]}
 [[recording]]
 file = "rec_${peaks[1]}.csv"
 peak_force_N = ${peaks_N[1]}
-[[parameter]]
-key = "rock_kv_N_m3"
-min = 3e10
-max = 6e11
-scale = "log"
-[[parameter]]
-key = "f0_Pa_m"
-min = 25000
-max = 200000
-scale = "log"
-[[parameter]]
-key = "rock_friction_deg"
-min = 12
-max = 40
 EOT
+  three_parameters_toml >> "$d/calib.toml"
   start=$EPOCHREALTIME
   "$ballast" calibrate --config "$d/calib.toml" --out "$d/c" --quiet > "$d/calibrate.log"
   wall=$(awk -v a="$start" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f", b - a }')

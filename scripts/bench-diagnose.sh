@@ -30,7 +30,8 @@ if [ "$device" = small ]; then
   done
   sed 's/lab_10kN_sample/fc_sample/' "$root/recordings/calib.toml" > "$out/calib.toml"
 else
-  printf '[hummel]\nrock_kv_N_m3 = 9e10\nf0_Pa_m = 55000\nrock_friction_deg = 24\n%s = %s\n' "$key" "$value" > "$out/truth.toml"
+  . "$root/scripts/lib/three_parameters.sh"
+  printf '[hummel]\nrock_kv_N_m3 = %s\nf0_Pa_m = %s\nrock_friction_deg = %s\n%s = %s\n' $truth_kv $truth_f0 $truth_phi "$key" "$value" > "$out/truth.toml"
   for k in 1 2; do
     peak=$([ $k = 1 ] && echo 30 || echo 50)
     "$ballast" make-recording --config "$out/truth.toml" --count 150 --peak-force ${peak}kN --seed $((300 + k)) \
@@ -46,21 +47,8 @@ peak_force_N = 30000
 [[recording]]
 file = "rec_50kN.csv"
 peak_force_N = 50000
-[[parameter]]
-key = "rock_kv_N_m3"
-min = 3e10
-max = 6e11
-scale = "log"
-[[parameter]]
-key = "f0_Pa_m"
-min = 25000
-max = 200000
-scale = "log"
-[[parameter]]
-key = "rock_friction_deg"
-min = 12
-max = 40
 EOT
+  three_parameters_toml >> "$out/calib.toml"
 fi
 start=$EPOCHREALTIME
 "$ballast" diagnose --config "$out/calib.toml" --out "$out/dg" > "$out/diagnose.log"

@@ -2,6 +2,7 @@
 """Is the scatter between packs heavy-tailed? (docs/diagnose.md, "The scatter between packs is heavy-tailed")
 
     /usr/bin/python3 scripts/tail-check.py DIR...   (DIR: a `ballast calibrate --out` folder, or a diagnosis's baseline/)
+    /usr/bin/python3 scripts/tail-check.py --misfit DIR...   the baseline's misfit under that heavy-tailed noise
 
 Needs NumPy and SciPy (Debian: apt-get install python3-numpy python3-scipy; not needed by the build or
 the tests). From DIR/journal.jsonl it takes the point run on the most packs (the scatter point) and,
@@ -16,7 +17,8 @@ the best c). It prints per DIR:
     is not 0 there; it is a few units),
   - the recordings' variance between the recordings to one peak (no fit involved) over the packs'
     sample variance and over their robust 1.4826 x MAD squared (median over features and peaks).
-Deterministic (seeded)."""
+With --misfit it judges instead the recordings against the best fit under that heavy-tailed noise
+(misfit() below; a prototype, not the tool's likelihood). Deterministic (seeded)."""
 import json, math, sys
 
 try:
@@ -72,19 +74,98 @@ def log_density(x, mu, P, nu):
             - (nu + d) / 2 * math.log1p(q / nu))
 
 
-def loo_fit(X, lam):
-    """(nu, dLL): the leave-one-out choice of nu and the scale, and its gain over the best Gaussian."""
-    n = len(X)
-    best, gauss = (-math.inf, None), -math.inf
+def loo_table(X, lam):
+    """{(nu, c): the left-out samples' summed log density} over the grids."""
+    n, table = len(X), {}
     for nu in NUS:
         fits = [t_fit(np.delete(X, k, 0), nu, lam) for k in range(n)]
         for c in SCALES:
-            ll = sum(log_density(X[k], fits[k][0], c * fits[k][1] * (1 + 1 / (n - 1)), nu) for k in range(n))
-            if ll > best[0]:
-                best = (ll, nu)
-            if math.isinf(nu):
-                gauss = max(gauss, ll)
-    return best[1], best[0] - gauss
+            table[(nu, c)] = sum(log_density(X[k], fits[k][0], c * fits[k][1] * (1 + 1 / (n - 1)), nu) for k in range(n))
+    return table
+
+
+def loo_fit(X, lam):
+    """(nu, dLL): the leave-one-out choice of nu and the scale, and its gain over the best Gaussian."""
+    table = loo_table(X, lam)
+    (nu, _), best = max(table.items(), key=lambda kv: kv[1])
+    return nu, best - max(v for (q, _), v in table.items() if math.isinf(q))
+
+
+def groups_of(X, names):
+    """The recordings' feature columns, grouped where they are the same runs' (one peak): [[cols, ...], ...]."""
+    recs = sorted({r for r, _ in names}, key=[r for r, _ in names].index)
+    groups = {}
+    for r in recs:
+        cols = [i for i, (q, _) in enumerate(names) if q == r]
+        groups.setdefault(X[:, cols].tobytes(), []).append(cols)
+    return list(groups.values())
+
+
+def misfit(d, draws=4000):
+    """The baseline's misfit under a heavy-tailed noise (the prototype of docs/diagnose.md): the packs'
+    t fitted per group (nu shared, scale c per group, by leave-one-out), each recording's deviance
+    (nu + d) log(1 + q / nu) under Sigma = Psi per recording + Psi / 2 (the seed mean) + sensors
+    (diagonal), summed; its p-value from draws of that noise (each recording's pack and the two seeds'
+    packs t-distributed, seeded). Prints it beside the Gaussian's reported p and each recording's q/d."""
+    c, X, y, names = load(d)
+    feats = c["noise"]["features"]
+    m = np.array([f["best_fit_mean"] for f in feats])
+    sens = np.array([f["sensor_sd"] for f in feats])
+    lam = c["noise"]["correlation_shrinkage"]
+    groups = groups_of(X, names)
+    blocks = [cols for g in groups for cols in g]
+    blocks.sort()
+    # Distinct columns: each group's first recording's; idx maps every feature to its distinct column.
+    distinct = [col for g in groups for col in g[0]]
+    idx = np.zeros(len(y), dtype=int)
+    for g in groups:
+        for cols in g:
+            for k, col in enumerate(cols):
+                idx[col] = distinct.index(g[0][k])
+    Xd = X[:, distinct]
+    sd = Xd.std(0, ddof=1)
+    tabs = []
+    for g in groups:
+        pos = [distinct.index(col) for col in g[0]]
+        tabs.append((pos, loo_table((Xd[:, pos] - Xd[:, pos].mean(0)) / sd[pos], lam)))
+    nu, scales = max(((q, [max(SCALES, key=lambda s: t[(q, s)]) for _, t in tabs]) for q in NUS),
+                     key=lambda qs: sum(t[(qs[0], s)] for (_, t), s in zip(tabs, qs[1])))
+    Pfull = shrink(np.cov(Xd, rowvar=False), lam)
+    R = Pfull / np.outer(sd, sd)
+    scale_sd = np.zeros(len(distinct))
+    for (pos, _), s in zip(tabs, scales):
+        _, P = t_fit((Xd[:, pos] - Xd[:, pos].mean(0)) / sd[pos], nu, lam)
+        P = s * P
+        R[np.ix_(pos, pos)] = P / np.outer(np.sqrt(np.diag(P)), np.sqrt(np.diag(P)))
+        scale_sd[pos] = np.sqrt(np.diag(P)) * sd[pos]
+    w, V = np.linalg.eigh(R * np.outer(scale_sd, scale_sd))
+    Psi = (V * np.maximum(w, 1e-12 * w.max())) @ V.T
+    own = np.zeros((len(y), len(y)))
+    for b in blocks:
+        own[np.ix_(b, b)] = 1
+    Sigma = Psi[np.ix_(idx, idx)] * (own + 0.5) + np.diag(sens ** 2)
+
+    def deviance(r):
+        qs = [r[b] @ np.linalg.solve(Sigma[np.ix_(b, b)], r[b]) for b in blocks]
+        return sum(q if math.isinf(nu) else (nu + len(b)) * math.log1p(q / nu) for q, b in zip(qs, blocks)), qs
+
+    observed, qs = deviance(y - m)
+    rng = np.random.default_rng(1)
+    L = np.linalg.cholesky(Psi)
+
+    def pack():
+        z = L @ rng.standard_normal(len(Psi))
+        return (z if math.isinf(nu) else z / math.sqrt(rng.gamma(nu / 2, 2 / nu)))[idx]
+
+    above = 0
+    for _ in range(draws):
+        r = (pack() + pack()) / 2
+        for b in blocks:
+            r[b] += pack()[b]
+        above += deviance(r + sens * rng.standard_normal(len(y)))[0] >= observed
+    print(d)
+    print("  heavy-tailed misfit: nu %s, p %.3g (Gaussian, reported: p %.3g); each recording's q/d: %s" % (
+        nu, (1 + above) / (draws + 1), c["misfit"]["total"]["p_value"], " ".join("%.1f" % (q / len(b)) for q, b in zip(qs, blocks))))
 
 
 def main(dirs):
@@ -92,14 +173,8 @@ def main(dirs):
     for d in dirs:
         c, X, y, names = load(d)
         lam = c["noise"]["correlation_shrinkage"]
-        recs = sorted({r for r, _ in names}, key=[r for r, _ in names].index)
-        groups = {}  # the recordings whose features are the same runs' (one peak)
-        for r in recs:
-            cols = [i for i, (q, _) in enumerate(names) if q == r]
-            key = X[:, cols].tobytes()
-            groups.setdefault(key, []).append(cols)
         lines, ratios_var, ratios_mad = [], [], []
-        for members in groups.values():
+        for members in groups_of(X, names):
             cols = members[0]
             Z = X[:, cols]
             Z = (Z - Z.mean(0)) / Z.std(0, ddof=1)
@@ -128,6 +203,13 @@ def main(dirs):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) < 2:
+    args = sys.argv[1:]
+    if args[:1] == ["--misfit"]:
+        if len(args) < 2:
+            sys.exit(__doc__)
+        for d in args[1:]:
+            misfit(d)
+    elif args:
+        main(args)
+    else:
         sys.exit(__doc__)
-    main(sys.argv[1:])

@@ -199,22 +199,19 @@ Eigen::MatrixXd shrink_correlations(const Eigen::MatrixXd& S, double lam) {
 void t_em(const Eigen::MatrixXd& z, double nu, double lam, Eigen::VectorXd& mu, Eigen::MatrixXd& P) {
   const Eigen::Index n = z.rows(), d = z.cols();
   Eigen::VectorXd w = Eigen::VectorXd::Ones(n);
-  for (int it = 0; it < 200; ++it) {
+  bool converged = false;
+  for (int it = 0;; ++it) {
+    // M: the weighted mean and scale; E (at most 200 times): each sample's weight (ν + d) / (ν + δ).
     mu = (z.transpose() * w) / w.sum();
     const Eigen::MatrixXd c = z.rowwise() - mu.transpose();
     P = shrink_correlations(c.transpose() * w.asDiagonal() * c / static_cast<double>(n - 1), lam);
-    if (std::isinf(nu)) return;
-    const Eigen::LLT<Eigen::MatrixXd> llt(P);
-    const Eigen::MatrixXd y = llt.matrixL().solve(c.transpose());
+    if (std::isinf(nu) || converged || it == 200) return;
+    const Eigen::MatrixXd y = Eigen::LLT<Eigen::MatrixXd>(P).matrixL().solve(c.transpose());
     Eigen::VectorXd next(n);
     for (Eigen::Index k = 0; k < n; ++k) next[k] = (nu + static_cast<double>(d)) / (nu + y.col(k).squaredNorm());
-    const double change = (next - w).cwiseAbs().maxCoeff();
+    converged = (next - w).cwiseAbs().maxCoeff() < 1e-10;
     w = next;
-    if (change < 1e-10) break;
   }
-  mu = (z.transpose() * w) / w.sum();
-  const Eigen::MatrixXd c = z.rowwise() - mu.transpose();
-  P = shrink_correlations(c.transpose() * w.asDiagonal() * c / static_cast<double>(n - 1), lam);
 }
 
 // log density of a multivariate t (ν; infinity: Gaussian) at Mahalanobis distance q with log det of

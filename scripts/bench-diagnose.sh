@@ -10,20 +10,27 @@
 #   friction 24 deg plus KEY = VALUE; k_v, f0 and friction free, as bench-calibrate.sh's default.
 #   The packs are filled in OUT/packs (a rerun into OUT reuses them; the first run's wall time includes
 #   filling them).
-# A mechanism key needs its switch too: e.g. KEY "crush_criterion" cannot be given here; the
-# candidates' parameters that need no switch are frame_stiffness_N_m and rock_steel_friction_deg.
+# A mechanism's parameter that needs a switch gets it from SWITCH, TOML lines added to the hidden truth
+# (e.g. SWITCH='normal_law = "elastoplastic"' with KEY unloading_stiffness_ratio); the candidates'
+# parameters that need none are frame_stiffness_N_m and rock_steel_friction_deg. PSD=1 (default device
+# only): each recording also carries its sieve analysis after the test (make-recording --psd), whose
+# sieves become features of the calibration and the diagnosis.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 ballast=${BALLAST:-$root/build/bin/ballast}
 device=${DEVICE:-small}
 key=${1:-frame_stiffness_N_m}
 value=${2:-8e6}
+switch=${SWITCH:-}
+psd=${PSD:-0}
+case "$psd" in 0 | 1) ;; *) echo "bench-diagnose.sh: PSD must be 0 or 1, got '$psd'" >&2; exit 2 ;; esac
+[ "$psd" = 0 ] || [ "$device" = default ] || { echo "bench-diagnose.sh: PSD=1 needs DEVICE=default" >&2; exit 2; }
 out=${3:-$(mktemp -d)}
 case "$device" in small | default) ;; *) echo "bench-diagnose.sh: DEVICE must be small or default, got '$device'" >&2; exit 2 ;; esac
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 if [ "$device" = small ]; then
-  { cat "$root/recordings/truth.toml"; echo "$key = $value"; } > "$out/truth.toml"
+  { cat "$root/recordings/truth.toml"; [ -z "$switch" ] || printf '%s\n' "$switch"; echo "$key = $value"; } > "$out/truth.toml"
   for k in 1 2 3 4 5 6; do
     "$ballast" make-recording --config "$out/truth.toml" --count 60 --peak-force 10kN --seed $((200 + k)) --noise-seed $k \
       --force-noise-N 15 --samples 1500 --out "$out/fc_sample$k.csv" > /dev/null
@@ -31,23 +38,25 @@ if [ "$device" = small ]; then
   sed 's/lab_10kN_sample/fc_sample/' "$root/recordings/calib.toml" > "$out/calib.toml"
 else
   . "$root/scripts/lib/three_parameters.sh"
-  printf '[hummel]\nrock_kv_N_m3 = %s\nf0_Pa_m = %s\nrock_friction_deg = %s\n%s = %s\n' $truth_kv $truth_f0 $truth_phi "$key" "$value" > "$out/truth.toml"
+  {
+    printf '[hummel]\nrock_kv_N_m3 = %s\nf0_Pa_m = %s\nrock_friction_deg = %s\n' $truth_kv $truth_f0 $truth_phi
+    [ -z "$switch" ] || printf '%s\n' "$switch"
+    printf '%s = %s\n' "$key" "$value"
+  } > "$out/truth.toml"
   for k in 1 2; do
     peak=$([ $k = 1 ] && echo 30 || echo 50)
+    psd_option=()
+    [ "$psd" = 0 ] || psd_option=(--psd "$out/rec_${peak}kN_psd.csv")
     "$ballast" make-recording --config "$out/truth.toml" --count 150 --peak-force ${peak}kN --seed $((300 + k)) \
-      --noise-seed $((300 + k)) --out "$out/rec_${peak}kN.csv" > /dev/null
+      --noise-seed $((300 + k)) "${psd_option[@]}" --out "$out/rec_${peak}kN.csv" > /dev/null
   done
-  cat > "$out/calib.toml" <<EOT
-[calibration]
-rock_count = 150
-pack_cache = "$out/packs"
-[[recording]]
-file = "rec_30kN.csv"
-peak_force_N = 30000
-[[recording]]
-file = "rec_50kN.csv"
-peak_force_N = 50000
-EOT
+  {
+    printf '[calibration]\nrock_count = 150\npack_cache = "%s"\n' "$out/packs"
+    for peak in 30 50; do
+      printf '[[recording]]\nfile = "rec_%skN.csv"\npeak_force_N = %s000\n' $peak $peak
+      [ "$psd" = 0 ] || printf 'psd = "rec_%skN_psd.csv"\n' $peak
+    done
+  } > "$out/calib.toml"
   three_parameters_toml >> "$out/calib.toml"
 fi
 start=$EPOCHREALTIME

@@ -80,14 +80,16 @@ namespace {
 // The base parameters' effect at the baseline's best fit, per unit of each parameter's unit interval:
 // one run per seed with parameter j moved by kJacobianStep of its range (inwards at a bound), the
 // difference of the seed means over the step (common random numbers). Also where each may move: the
-// box [-u_j, 1 - u_j] around its best unit value u_j.
+// box [-u_j, 1 - u_j] around its best unit value u_j. A step whose run fails on some seed (a sample
+// pulverised near a baseline that fits only at the edge of what the base model can do) is taken the
+// other way; a parameter whose steps fail both ways is held at the baseline's value in the screening
+// (its column zero, its box [0, 0]) and said so, rather than stopping the diagnosis.
 constexpr double kJacobianStep = 0.1;
 
 struct Nuisance {
   Eigen::MatrixXd jacobian;     // n features x p base parameters
   Eigen::VectorXd lo, hi;       // the box of the parameters' steps, in unit-interval units
-  bool ok = true;
-  std::string error;
+  std::vector<Diagnosis::BaseStep> steps;  // per base parameter: the step taken, or why it is held
   // What every candidate's screening shares, computed once: the noise's Cholesky factor L (Σ = L Lᵀ),
   // the whitened residual L⁻¹r at the baseline's best fit and Jacobian L⁻¹J, and min over b of
   // |L⁻¹(r - J b)|² within the box.
@@ -100,38 +102,59 @@ struct Nuisance {
 Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, const TaskRunner& runner) {
   Nuisance nu;
   const PointRecord& bp = b.points[b.best_point];
-  const size_t n = b.recording_features.size(), np = base.parameters.size();
+  const size_t n = b.recording_features.size(), np = base.parameters.size(), seeds = base.seeds.size();
   nu.jacobian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(np));
   nu.lo.resize(static_cast<Eigen::Index>(np));
   nu.hi.resize(static_cast<Eigen::Index>(np));
-  std::vector<EvaluationTask> tasks;
-  std::vector<double> steps;
+  nu.steps.resize(np);
+  std::vector<double> u(np);
   for (size_t j = 0; j < np; ++j) {
-    const FreeParameter& q = base.parameters[j];
-    const double u = std::clamp(q.unit(bp.values[j]), 0.0, 1.0);
-    nu.lo[static_cast<Eigen::Index>(j)] = -u;
-    nu.hi[static_cast<Eigen::Index>(j)] = 1.0 - u;
-    const double h = u + kJacobianStep <= 1.0 ? kJacobianStep : -kJacobianStep;
-    steps.push_back(h);
-    std::vector<double> values = bp.values;
-    values[j] = q.value(u + h);
-    for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
+    u[j] = std::clamp(base.parameters[j].unit(bp.values[j]), 0.0, 1.0);
+    nu.steps[j].key = base.parameters[j].key;
   }
-  std::vector<EvaluationResult> res;
-  runner(tasks, res, [](size_t) {});
-  const size_t seeds = base.seeds.size();
-  for (size_t j = 0; j < np; ++j)
-    for (size_t k = 0; k < seeds; ++k) {
-      const EvaluationResult& x = res[j * seeds + k];
-      if (!x.ok) {
-        nu.ok = false;
-        nu.error = x.error;
-        return nu;
-      }
-      for (size_t f = 0; f < n; ++f)
-        nu.jacobian(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) +=
-            (x.features[f] - bp.mean_features[f]) / (double(seeds) * steps[j]);
+  // Runs the step h_j of each parameter in `which` on every seed; true for those whose runs all succeeded.
+  auto run_steps = [&](const std::vector<size_t>& which, const std::vector<double>& h) {
+    std::vector<EvaluationTask> tasks;
+    for (size_t j : which) {
+      std::vector<double> values = bp.values;
+      values[j] = base.parameters[j].value(u[j] + h[j]);
+      for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
     }
+    std::vector<EvaluationResult> res;
+    runner(tasks, res, [](size_t) {});
+    std::vector<size_t> failed;
+    for (size_t i = 0; i < which.size(); ++i) {
+      const size_t j = which[i];
+      std::string error;
+      for (size_t k = 0; k < seeds; ++k)
+        if (!res[i * seeds + k].ok) error = res[i * seeds + k].error;
+      if (!error.empty()) {
+        nu.steps[j].errors.push_back(error);
+        failed.push_back(j);
+        continue;
+      }
+      nu.steps[j].step_unit = h[j];
+      for (size_t k = 0; k < seeds; ++k)
+        for (size_t f = 0; f < n; ++f)
+          nu.jacobian(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) +=
+              (res[i * seeds + k].features[f] - bp.mean_features[f]) / (double(seeds) * h[j]);
+    }
+    return failed;
+  };
+  std::vector<size_t> all(np);
+  std::vector<double> h(np);
+  for (size_t j = 0; j < np; ++j) all[j] = j, h[j] = u[j] + kJacobianStep <= 1.0 ? kJacobianStep : -kJacobianStep;
+  std::vector<size_t> retry;
+  for (size_t j : run_steps(all, h))
+    if (u[j] - h[j] >= 0.0 && u[j] - h[j] <= 1.0) retry.push_back(j), h[j] = -h[j];
+    else nu.steps[j].held = true;
+  if (!retry.empty())
+    for (size_t j : run_steps(retry, h)) nu.steps[j].held = true;
+  for (size_t j = 0; j < np; ++j) {
+    const bool held = nu.steps[j].held;
+    nu.lo[static_cast<Eigen::Index>(j)] = held ? 0.0 : -u[j];
+    nu.hi[static_cast<Eigen::Index>(j)] = held ? 0.0 : 1.0 - u[j];
+  }
   Eigen::VectorXd r(static_cast<Eigen::Index>(n));
   for (size_t f = 0; f < n; ++f) r[static_cast<Eigen::Index>(f)] = b.recording_features[f] - bp.mean_features[f];
   const Eigen::Map<const Eigen::MatrixXd> sigma(b.noise_covariance.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
@@ -426,7 +449,12 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   std::vector<size_t> order;
   say("the base parameters' effect at the baseline's best fit");
   const Nuisance nu = base_jacobian(base, d.baseline, runners("screen_base", base));
-  if (!nu.ok) throw SimError("diagnose: a run of the base parameters' effect failed: " + nu.error);
+  d.base_steps = nu.steps;
+  for (const auto& st : nu.steps)
+    if (st.held)
+      d.notes.push_back("the base parameter " + st.key + " is held at the baseline's best fit in the screening: its step of " +
+                        std::to_string(static_cast<int>(std::lround(100 * kJacobianStep))) + " % of its range failed both ways (" +
+                        st.errors.back() + ")");
   for (size_t i = 0; i < candidates.size(); ++i) {
     say("screening " + candidates[i].name);
     const CalibrationProblem p = with_candidate(base, candidates[i]);
@@ -543,6 +571,8 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "seed mean's error, the sensors'); misfit_after_under_baseline_noise: the answer's under the baseline's noise";
   j["located"] = d.located;
   j["notes"] = d.notes;
+  for (const auto& st : d.base_steps)
+    j["base_effect"].push_back({{"key", st.key}, {"step_unit", st.step_unit}, {"held", st.held}, {"errors", st.errors}});
   for (const auto& s : d.screening) {
     const Candidate& c = s.candidate;
     nlohmann::json e = {{"candidate", c.name},          {"ok", s.ok},

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include "ballast/sim/calibrate/diagnosis.h"
 #include "ballast/sim/calibrate/statistics.h"
@@ -251,4 +252,52 @@ TEST_CASE("diagnosis: refits that continue the baseline reach the verdicts of re
   CHECK(right_continued >= 10);
   CHECK(agree >= 10);
   CHECK(2 * runs_continued < runs_scratch);
+}
+
+TEST_CASE("diagnosis: a base parameter whose steps fail is taken the other way or held, and the diagnosis goes on",
+          "[sim][calibrate][diagnose]") {
+  // In the base parameters' effect stage, runs fail with a above the baseline's best fit (so a's step
+  // up fails and its step down is taken) and with b anywhere but there (so b's steps fail both ways),
+  // as runs pulverise around a baseline that fits only at the edge of what its model can do.
+  struct Best {
+    bool known = false;
+    double a = 0.0, b = 0.0;
+  };
+  auto best = std::make_shared<Best>();
+  const RunnerFactory base_runners = runners();
+  const RunnerFactory failing = [best, base_runners](const std::string& label, const CalibrationProblem& p) -> TaskRunner {
+    TaskRunner run = base_runners(label, p);
+    if (label != "screen_base") return run;
+    return [best, run](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+                       const std::function<void(size_t)>& done) {
+      if (!best->known) best->known = true, best->a = tasks.back().values[0], best->b = tasks.front().values[1];
+      run(tasks, results, done);
+      for (size_t i = 0; i < tasks.size(); ++i)
+        if (tasks[i].values[0] > best->a || tasks[i].values[1] != best->b) {
+          results[i].ok = false;
+          results[i].error = "stopped: the sample pulverised";
+        }
+    };
+  };
+  const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", 1.5}, {"q", 0.0}}, 3001);
+  Diagnosis d;
+  REQUIRE_NOTHROW(d = diagnose(p, candidates(), DiagnosisSettings{}, failing));
+  REQUIRE(d.base_steps.size() == 2);
+  CHECK_FALSE(d.base_steps[0].held);
+  CHECK(d.base_steps[0].step_unit == Approx(-0.1));
+  CHECK(d.base_steps[0].errors.size() == 1);
+  CHECK(d.base_steps[1].held);
+  CHECK(d.base_steps[1].errors.size() == 2);
+  bool said = false;
+  for (const auto& n : d.notes) said = said || n.find("the base parameter b is held") != std::string::npos;
+  CHECK(said);
+  // Every candidate was screened, b did not move in any screening, and a verdict was reached.
+  for (const auto& s : d.screening) {
+    CHECK(s.ok);
+    REQUIRE(s.base_shift.size() == 2);
+    CHECK(s.base_shift[1] == 0.0);
+  }
+  CHECK((d.verdict == "mechanism" || d.verdict == "none" || d.verdict == "unexplained"));
+  const nlohmann::json j = to_json(d, p);
+  CHECK(j["base_effect"][1]["held"].get<bool>());
 }

@@ -133,6 +133,16 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
 
 struct Diagnosis {
   CampaignResult baseline;
+  // The base parameters' effect at the baseline's best fit (the screening's Jacobian): per base
+  // parameter the step taken, in units of its range (negative: downwards), or held (its steps failed
+  // both ways: the runs' errors; it does not move in the screening).
+  struct BaseStep {
+    std::string key;
+    double step_unit = 0.0;
+    bool held = false;
+    std::vector<std::string> errors;
+  };
+  std::vector<BaseStep> base_steps;
   std::vector<ScreenResult> screening;                      // every candidate, in the catalogue's order
   std::vector<std::pair<Candidate, CampaignResult>> refits;  // refitted candidates
   // Per refit: its χ² under the baseline's noise at the better of its best fit and its start (the

@@ -5,6 +5,7 @@
 #include <boost/math/special_functions/gamma.hpp>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <map>
 #include <nlopt.hpp>
@@ -533,9 +534,32 @@ CampaignResult Campaign::run() {
   s = fit(&zoom);
   post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404, nu);
 
-  // 5. The best fit, run on every seed with its curves.
-  const size_t best = points_.size();
+  // 5. The best fit, run on every seed with its curves. Where the posterior's mode fails (its samples
+  // pulverise: the surface, fitted to the points that ran, extrapolates into a region where the model
+  // cannot run), the best fit is the run point of lowest chi2 instead, run again with its curves.
+  size_t best = points_.size();
   run_points("best", {post.mode}, {}, true);
+  if (!points_[best].ok) {
+    const Misfit m(y_rec_, sigma(false), weight_);
+    std::optional<size_t> fallback;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < best; ++k)
+      if (points_[k].ok) {
+        const double c = m.chi2(Eigen::Map<const Eigen::VectorXd>(points_[k].mean_features.data(), nf_));
+        if (c < lowest) lowest = c, fallback = k;
+      }
+    if (fallback) {
+      std::ostringstream msg;
+      msg.precision(4);
+      msg << "the posterior's mode could not be run (" << points_[best].runs.front().error << "); the best fit is the run point of lowest chi2 ("
+          << lowest << ", stage " << points_[*fallback].stage << ") instead: the recordings pull the model to where its samples fail";
+      notices_.push_back(msg.str());
+      const std::vector<double> u = units_[*fallback];
+      total_runs_ += p_.seeds.size();
+      best = points_.size();
+      run_points("best", {u}, {}, true);
+    }
+  }
 
   CampaignResult out;
   {  // Points left out of the response surface: a run failed or was stopped on one of their packs.

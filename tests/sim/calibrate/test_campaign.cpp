@@ -188,3 +188,32 @@ TEST_CASE("a campaign refuses points or a scatter taken over that do not fit its
   prior.scatter_cov.assign(5, 1.0);
   CHECK_THROWS_AS(run_campaign(p, runner(false), {}, &prior), InputError);
 }
+
+TEST_CASE("a campaign whose posterior mode cannot be run takes the run point of lowest chi2 as its best fit", "[sim][calibrate]") {
+  // The recording lies at a = 2.6; runs with a above 2.5 fail on the first pack (it pulverises), so
+  // the mode, near 2.6, fails, and the best fit must be a point that ran, with its curves, below 2.5.
+  const CalibrationProblem p = problem({2.6, 1.0, 0.5}, 101);
+  const TaskRunner failing = [](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+                                const std::function<void(size_t)>& done) {
+    results.resize(tasks.size());
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      results[i].ok = tasks[i].values[0] <= 2.5 || tasks[i].seed != 1;
+      if (results[i].ok) results[i].features = simulate(tasks[i].values, tasks[i].seed);
+      else results[i].error = "stopped: the sample pulverised";
+      done(i);
+    }
+  };
+  const CampaignResult r = run_campaign(p, failing);
+  const PointRecord& best = r.points[r.best_point];
+  REQUIRE(best.ok);
+  CHECK(best.stage == "best");
+  CHECK(best.values[0] <= 2.5);
+  CHECK(best.values[0] > 2.0);
+  // It is the lowest chi2 of the points that ran.
+  for (const auto& pt : r.points)
+    if (pt.ok) CHECK(pt.chi2 >= best.chi2 - 1e-9 * std::abs(best.chi2));
+  bool said = false;
+  for (const auto& n : r.notices) said = said || n.find("the posterior's mode could not be run") != std::string::npos;
+  CHECK(said);
+  CHECK(r.misfit.contains("total"));
+}

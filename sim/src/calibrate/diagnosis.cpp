@@ -444,6 +444,11 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   d.baseline = run_campaign(base, runners("baseline", base));
   d.misfit_before = chi2_per_dof_of(d.baseline);
   d.located = locate(base, d.baseline);
+  // A baseline whose posterior's mode could not be run fits only at the edge of what the base model
+  // can do (the recordings pull it to where its samples fail): a sign of missing physics in itself.
+  for (const auto& n : d.baseline.notices)
+    if (n.rfind("the posterior's mode could not be run", 0) == 0)
+      d.notes.push_back("the baseline fits only at the edge of what the base model can run (a sign of missing physics): " + n);
   const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
 
   std::vector<size_t> order;

@@ -301,3 +301,30 @@ TEST_CASE("diagnosis: a base parameter whose steps fail is taken the other way o
   const nlohmann::json j = to_json(d, p);
   CHECK(j["base_effect"][1]["held"].get<bool>());
 }
+
+TEST_CASE("diagnosis: a baseline whose best fit cannot be run is said to fit at the edge of its model, and the diagnosis goes on",
+          "[sim][calibrate][diagnose]") {
+  // Runs with a above 2.5 fail on the first pack; the recordings, made at a = 2.7, pull the baseline
+  // there, so its posterior's mode fails and its best fit is a point that ran.
+  const RunnerFactory base_runners = runners();
+  const RunnerFactory failing = [base_runners](const std::string& label, const CalibrationProblem& p) -> TaskRunner {
+    TaskRunner run = base_runners(label, p);
+    return [run](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results, const std::function<void(size_t)>& done) {
+      run(tasks, results, [](size_t) {});
+      for (size_t i = 0; i < tasks.size(); ++i) {
+        if (tasks[i].values[0] > 2.5 && tasks[i].seed == 1) results[i].ok = false, results[i].error = "stopped: the sample pulverised";
+        done(i);
+      }
+    };
+  };
+  const CalibrationProblem p = problem({{"a", 2.7}, {"b", 1.0}, {"m", 0.0}, {"q", 0.0}}, 3001);
+  Diagnosis d;
+  REQUIRE_NOTHROW(d = diagnose(p, candidates(), DiagnosisSettings{}, failing));
+  const PointRecord& best = d.baseline.points[d.baseline.best_point];
+  CHECK(best.ok);
+  CHECK(best.values[0] <= 2.5);
+  bool said = false;
+  for (const auto& n : d.notes) said = said || n.find("fits only at the edge of what the base model can run") != std::string::npos;
+  CHECK(said);
+  CHECK((d.verdict == "mechanism" || d.verdict == "none" || d.verdict == "unexplained"));
+}

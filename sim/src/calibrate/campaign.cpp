@@ -539,6 +539,11 @@ CampaignResult Campaign::run() {
   // cannot run), the best fit is the run point of lowest chi2 instead, run again with its curves.
   size_t best = points_.size();
   run_points("best", {post.mode}, {}, true);
+  auto first_error = [](const PointRecord& pt) {
+    for (const auto& r : pt.runs)
+      if (!r.ok) return r.error;
+    return std::string();
+  };
   if (!points_[best].ok) {
     const Misfit m(y_rec_, sigma(false), weight_);
     std::optional<size_t> fallback;
@@ -551,7 +556,7 @@ CampaignResult Campaign::run() {
     if (fallback) {
       std::ostringstream msg;
       msg.precision(4);
-      msg << "the posterior's mode could not be run (" << points_[best].runs.front().error << "); the best fit is the run point of lowest chi2 ("
+      msg << "the posterior's mode could not be run (" << first_error(points_[best]) << "); the best fit is the run point of lowest chi2 ("
           << lowest << ", stage " << points_[*fallback].stage << ") instead: the recordings pull the model to where its samples fail";
       notices_.push_back(msg.str());
       const std::vector<double> u = units_[*fallback];
@@ -602,7 +607,7 @@ CampaignResult Campaign::run() {
   const PointRecord& bp = points_[best];
   out.best_point = best;
   if (!bp.ok) {
-    notices_.push_back("the best fit's runs failed: " + bp.runs.front().error);
+    notices_.push_back("the best fit's runs failed: " + first_error(bp));
   } else {
     const Eigen::MatrixXd sig = sigma(false);
     std::map<std::string, std::vector<size_t>> by_phase;

@@ -112,7 +112,7 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
     u[j] = std::clamp(base.parameters[j].unit(bp.values[j]), 0.0, 1.0);
     nu.steps[j].key = base.parameters[j].key;
   }
-  // Runs the step h_j of each parameter in `which` on every seed; true for those whose runs all succeeded.
+  // Runs the step h_j of each parameter in `which` on every seed; returns those whose runs failed on a seed.
   auto run_steps = [&](const std::vector<size_t>& which, const std::vector<double>& h) {
     std::vector<EvaluationTask> tasks;
     for (size_t j : which) {
@@ -453,6 +453,12 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
 
   std::vector<size_t> order;
   say("the base parameters' effect at the baseline's best fit");
+  if (const PointRecord& bb = d.baseline.points[d.baseline.best_point]; !bb.ok) {
+    std::string why;
+    for (const auto& r : bb.runs)
+      if (!r.ok && why.empty()) why = r.error;
+    throw SimError("diagnose: the baseline's best fit could not be run (" + why + ") and no other point of the baseline ran: nothing to screen from");
+  }
   const Nuisance nu = base_jacobian(base, d.baseline, runners("screen_base", base));
   d.base_steps = nu.steps;
   for (const auto& st : nu.steps)

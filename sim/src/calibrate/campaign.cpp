@@ -538,12 +538,8 @@ CampaignResult Campaign::run() {
   // pulverise: the surface, fitted to the points that ran, extrapolates into a region where the model
   // cannot run), the best fit is the run point of lowest chi2 instead, run again with its curves.
   size_t best = points_.size();
+  std::string mode_failure;
   run_points("best", {post.mode}, {}, true);
-  auto first_error = [](const PointRecord& pt) {
-    for (const auto& r : pt.runs)
-      if (!r.ok) return r.error;
-    return std::string();
-  };
   if (!points_[best].ok) {
     const Misfit m(y_rec_, sigma(false), weight_);
     std::optional<size_t> fallback;
@@ -554,9 +550,10 @@ CampaignResult Campaign::run() {
         if (c < lowest) lowest = c, fallback = k;
       }
     if (fallback) {
+      mode_failure = points_[best].first_error();
       std::ostringstream msg;
       msg.precision(4);
-      msg << "the posterior's mode could not be run (" << first_error(points_[best]) << "); the best fit is the run point of lowest chi2 ("
+      msg << "the posterior's mode could not be run (" << mode_failure << "); the best fit is the run point of lowest chi2 ("
           << lowest << ", stage " << points_[*fallback].stage << ") instead: the recordings pull the model to where its samples fail";
       notices_.push_back(msg.str());
       const std::vector<double> u = units_[*fallback];
@@ -606,8 +603,9 @@ CampaignResult Campaign::run() {
   // Misfit by phase at the best fit (real runs: no surrogate error).
   const PointRecord& bp = points_[best];
   out.best_point = best;
+  out.mode_failure = mode_failure;
   if (!bp.ok) {
-    notices_.push_back("the best fit's runs failed: " + first_error(bp));
+    notices_.push_back("the best fit's runs failed: " + bp.first_error());
   } else {
     const Eigen::MatrixXd sig = sigma(false);
     std::map<std::string, std::vector<size_t>> by_phase;

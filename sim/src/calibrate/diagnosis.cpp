@@ -82,7 +82,7 @@ namespace {
 // difference of the seed means over the step (common random numbers). Also where each may move: the
 // box [-u_j, 1 - u_j] around its best unit value u_j. A step whose run fails on some seed (a sample
 // pulverised near a baseline that fits only at the edge of what the base model can do) is taken the
-// other way; a parameter whose steps fail both ways is held at the baseline's value in the screening
+// other way when that stays within its range; a parameter with no step that runs is held at the baseline's value in the screening
 // (its column zero, its box [0, 0]) and said so, rather than stopping the diagnosis.
 constexpr double kJacobianStep = 0.1;
 
@@ -126,7 +126,7 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
     for (size_t i = 0; i < which.size(); ++i) {
       const size_t j = which[i];
       std::string error;
-      for (size_t k = 0; k < seeds; ++k)
+      for (size_t k = 0; k < seeds && error.empty(); ++k)
         if (!res[i * seeds + k].ok) error = res[i * seeds + k].error;
       if (!error.empty()) {
         nu.steps[j].errors.push_back(error);
@@ -446,26 +446,24 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   d.located = locate(base, d.baseline);
   // A baseline whose posterior's mode could not be run fits only at the edge of what the base model
   // can do (the recordings pull it to where its samples fail): a sign of missing physics in itself.
-  for (const auto& n : d.baseline.notices)
-    if (n.rfind("the posterior's mode could not be run", 0) == 0)
-      d.notes.push_back("the baseline fits only at the edge of what the base model can run (a sign of missing physics): " + n);
+  if (!d.baseline.mode_failure.empty())
+    d.notes.push_back("the baseline fits only at the edge of what the base model can run (a sign of missing physics): its posterior's mode "
+                      "could not be run (" + d.baseline.mode_failure +
+                      "), so its best fit is the run point of lowest chi2");
   const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
 
   std::vector<size_t> order;
   say("the base parameters' effect at the baseline's best fit");
-  if (const PointRecord& bb = d.baseline.points[d.baseline.best_point]; !bb.ok) {
-    std::string why;
-    for (const auto& r : bb.runs)
-      if (!r.ok && why.empty()) why = r.error;
-    throw SimError("diagnose: the baseline's best fit could not be run (" + why + ") and no other point of the baseline ran: nothing to screen from");
-  }
+  if (const PointRecord& bb = d.baseline.points[d.baseline.best_point]; !bb.ok)
+    throw SimError("diagnose: the baseline's best fit could not be run (" + bb.first_error() +
+                   ") and no other point of the baseline ran: nothing to screen from");
   const Nuisance nu = base_jacobian(base, d.baseline, runners("screen_base", base));
   d.base_steps = nu.steps;
   for (const auto& st : nu.steps)
     if (st.held)
       d.notes.push_back("the base parameter " + st.key + " is held at the baseline's best fit in the screening: its step of " +
-                        std::to_string(static_cast<int>(std::lround(100 * kJacobianStep))) + " % of its range failed both ways (" +
-                        st.errors.back() + ")");
+                        std::to_string(static_cast<int>(std::lround(100 * kJacobianStep))) + " % of its range failed " +
+                        (st.errors.size() > 1 ? "both ways" : "the only way within its range") + " (" + st.errors.back() + ")");
   for (size_t i = 0; i < candidates.size(); ++i) {
     say("screening " + candidates[i].name);
     const CalibrationProblem p = with_candidate(base, candidates[i]);

@@ -215,5 +215,6 @@ TEST_CASE("a campaign whose posterior mode cannot be run takes the run point of 
   bool said = false;
   for (const auto& n : r.notices) said = said || n.find("the posterior's mode could not be run") != std::string::npos;
   CHECK(said);
+  CHECK(r.mode_failure == "stopped: the sample pulverised");
   CHECK(r.misfit.contains("total"));
 }

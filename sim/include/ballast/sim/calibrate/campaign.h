@@ -56,6 +56,12 @@ struct PointRecord {
   bool ok = false;
   std::vector<double> mean_features;
   double chi2 = 0.0;  // against the recordings with the final noise (NaN when a run failed)
+  // Why the point is not ok: its first failed run's error (empty when every run succeeded).
+  std::string first_error() const {
+    for (const auto& r : runs)
+      if (!r.ok) return r.error;
+    return {};
+  }
 };
 
 struct CampaignResult {
@@ -64,6 +70,8 @@ struct CampaignResult {
   std::vector<PointRecord> points;
   size_t taken_over = 0;                    // the first points, taken over from a prior campaign (not run here)
   size_t best_point = 0;                    // the "best" stage's point in `points`
+  std::string mode_failure;                 // why the posterior's mode could not be run (best_point is then the
+                                            // run point of lowest chi2); empty when it ran
   std::vector<double> recording_features;   // y_rec, all recordings
   std::vector<double> scatter_sd;           // sqrt(diag C)
   std::vector<double> sensor_sd, surrogate_sd;

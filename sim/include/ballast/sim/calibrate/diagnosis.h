@@ -134,8 +134,8 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
 struct Diagnosis {
   CampaignResult baseline;
   // The base parameters' effect at the baseline's best fit (the screening's Jacobian): per base
-  // parameter the step taken, in units of its range (negative: downwards), or held (its steps failed
-  // both ways: the runs' errors; it does not move in the screening).
+  // parameter the step taken, in units of its range (negative: downwards), or held (its steps within
+  // its range all failed: the runs' errors; it does not move in the screening).
   struct BaseStep {
     std::string key;
     double step_unit = 0.0;

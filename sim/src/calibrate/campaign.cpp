@@ -66,6 +66,11 @@ struct Posterior {
   double ess = 0.0;
   std::vector<double> mode;
   double mode_chi2 = 0.0;
+  // With a feasibility: the share of the posterior's mass over `trusted`, as the response surface has
+  // it, that lies where the model cannot run (those samples are given weight 0), and whether every
+  // sample lay there (the feasibility is then not applied).
+  double infeasible_mass = 0.0;
+  bool all_infeasible = false;
 };
 
 struct MapContext {
@@ -105,24 +110,49 @@ Box quantile_box(const Posterior& post, const Box& within, double q, double wide
 // covariance estimated from few packs the likelihood of the features is a multivariate t with nu
 // degrees of freedom rather than a Gaussian (heavier tails: wider intervals from fewer packs):
 // log L = -(nu + d) / 2 log(1 + chi2 / nu). Its mode is the Gaussian's (a monotone function of chi2).
-Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trusted, std::uint64_t seed, double nu = 0.0) {
+// `feas`: the prior is uniform over where the model can run, not over the whole box;
+// the surface, fitted to the points that ran, extrapolates into regions where the runs failed, and
+// those samples get weight 0 (so that the zoom, the posterior's draws and the mode stay where runs
+// succeed).
+Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trusted, std::uint64_t seed, double nu = 0.0,
+                    const stats::Feasibility& feas = {}) {
   const double d = static_cast<double>(m.dof_features());
   auto log_like = [&](double chi2) { return nu > 0 ? -0.5 * (nu + d) * std::log1p(chi2 / nu) : -0.5 * chi2; };
+  const bool constrained = feas.constrains();
   Posterior post;
   Box box = trusted;
   for (int iter = 0; iter < 5; ++iter) {
     post.u.assign(kPosteriorSamples, {});
     std::vector<double> chi(kPosteriorSamples);
-    double best = std::numeric_limits<double>::infinity();
+    std::vector<char> runs(kPosteriorSamples, 1);
     for (size_t i = 0; i < kPosteriorSamples; ++i) {
       post.u[i] = stats::halton(i + 1, box, seed + 7919 * static_cast<std::uint64_t>(iter));
       chi[i] = m.chi2(s.predict(post.u[i]));
-      best = std::min(best, chi[i]);
+      if (constrained) runs[i] = feas.feasible(post.u[i]);
+    }
+    if (iter == 0 && constrained) {  // the mass beyond what runs, over the whole trusted box
+      double lowest = std::numeric_limits<double>::infinity();
+      for (double c : chi) lowest = std::min(lowest, c);
+      double all = 0, beyond = 0;
+      for (size_t i = 0; i < kPosteriorSamples; ++i) {
+        const double w = std::exp(log_like(chi[i]) - log_like(lowest));
+        all += w;
+        if (!runs[i]) beyond += w;
+      }
+      post.infeasible_mass = beyond / all;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < kPosteriorSamples; ++i)
+      if (runs[i]) best = std::min(best, chi[i]);
+    if (!std::isfinite(best)) {  // no sample where the model runs: the feasibility is not applied
+      post.all_infeasible = true;
+      std::fill(runs.begin(), runs.end(), 1);
+      for (double c : chi) best = std::min(best, c);
     }
     post.w.resize(kPosteriorSamples);
     double sum = 0, sum2 = 0;
     const double top = log_like(best);
-    for (size_t i = 0; i < kPosteriorSamples; ++i) sum += post.w[i] = std::exp(log_like(chi[i]) - top);
+    for (size_t i = 0; i < kPosteriorSamples; ++i) sum += post.w[i] = runs[i] ? std::exp(log_like(chi[i]) - top) : 0.0;
     for (double& w : post.w) {
       w /= sum;
       sum2 += w * w;
@@ -155,6 +185,7 @@ Posterior integrate(const stats::Surrogate& s, const Misfit& m, const Box& trust
   }
   const double f_sample = m.chi2(s.predict(post.u[imax]));
   if (!(m.chi2(s.predict(x)) <= f_sample)) x = post.u[imax];
+  if (constrained && !post.all_infeasible && !feas.feasible(x)) x = post.u[imax];  // polished out of where runs succeed
   post.mode = x;
   post.mode_chi2 = m.chi2(s.predict(x));
   return post;
@@ -239,6 +270,11 @@ class Campaign {
   void measure_tails(const Eigen::MatrixXd& packs, double shrinkage);
   stats::Surrogate fit(const Box* within);
   double best_so_far() const;
+  stats::Feasibility feasibility() const {
+    std::vector<bool> ran;
+    for (const auto& pt : points_) ran.push_back(pt.ok);
+    return stats::Feasibility(units_, ran);
+  }
 
   const CalibrationProblem& p_;
   const TaskRunner& runner_;
@@ -461,7 +497,7 @@ CampaignResult Campaign::run() {
   // 1. Design over the whole box (or the box a prior campaign left open).
   run_points("design", stats::maximin_lhs(static_cast<size_t>(design_n(p_)), design_box, 0x5eed0001));
   stats::Surrogate s = fit(nullptr);
-  Posterior post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 101);
+  Posterior post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 101, 0.0, feasibility());
 
   // 2. The scatter between packs at the best point so far (the posterior's mode), unless taken over.
   if (prior_ && !prior_->scatter_cov.empty()) {
@@ -500,7 +536,7 @@ CampaignResult Campaign::run() {
   }
   s = fit(nullptr);
   const double nu = std::max(1.0, double(scatter_packs_ - 1));
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 202, nu);
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), unit, 202, nu, feasibility());
 
   // 3. Zoom: a design over the box that holds the posterior.
   const Box zoom = quantile_box(post, unit, 0.005, 0.25, 0.1);
@@ -512,7 +548,7 @@ CampaignResult Campaign::run() {
     trusted.lo[d] = std::max(0.0, zoom.lo[d] - w), trusted.hi[d] = std::min(1.0, zoom.hi[d] + w);
   }
   if (!s.quadratic()) trusted = unit;
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 303, nu);
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 303, nu, feasibility());
 
   // 4. Points drawn from the posterior (systematic resampling of the weighted samples).
   {
@@ -532,11 +568,11 @@ CampaignResult Campaign::run() {
     run_points("posterior", draws);
   }
   s = fit(&zoom);
-  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404, nu);
+  post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404, nu, feasibility());
 
-  // 5. The best fit, run on every seed with its curves. Where the posterior's mode fails (its samples
-  // pulverise: the surface, fitted to the points that ran, extrapolates into a region where the model
-  // cannot run), the best fit is the run point of lowest chi2 instead, run again with its curves.
+  // 5. The best fit, run on every seed with its curves. The mode lies where the nearest run point ran,
+  // but the model may still fail there (its samples pulverise beyond a boundary the runs have not
+  // found yet): the best fit is then the run point of lowest chi2 instead, run again with its curves.
   size_t best = points_.size();
   std::string mode_failure;
   run_points("best", {post.mode}, {}, true);
@@ -604,6 +640,17 @@ CampaignResult Campaign::run() {
   const PointRecord& bp = points_[best];
   out.best_point = best;
   out.mode_failure = mode_failure;
+  out.infeasible_mass = post.infeasible_mass;
+  if (post.all_infeasible)
+    notices_.push_back("no sample of the posterior lay nearer a point that ran than one that failed: the posterior is the response "
+                       "surface's over the whole box, where the model may not run");
+  else if (post.infeasible_mass > 0.001) {
+    std::ostringstream m;
+    m.precision(2);
+    m << 100 * post.infeasible_mass << " % of the posterior's mass, as the response surface extrapolates it, lies nearer a point "
+      << "whose runs failed than one that ran; the posterior is confined to where the model runs";
+    notices_.push_back(m.str());
+  }
   if (!bp.ok) {
     notices_.push_back("the best fit's runs failed: " + bp.first_error());
   } else {
@@ -671,6 +718,7 @@ CampaignResult Campaign::run() {
     out.posterior["sampled_box"] = box_json(post.box);
     out.posterior["response_surface"] = s.quadratic() ? "quadratic" : "linear";
     out.posterior["surrogate_mode_chi2"] = post.mode_chi2;
+    out.posterior["infeasible_mass"] = post.infeasible_mass;
   }
   out.notices = notices_;
   return out;
@@ -752,7 +800,11 @@ PartialFit fit_part(const CalibrationProblem& p, const CampaignResult& r, const 
   sigma.diagonal() += s.loo_rms().cwiseProduct(s.loo_rms());
   const Misfit m(Eigen::Map<const Eigen::VectorXd>(r.recording_features.data(), static_cast<Eigen::Index>(nf)), sigma, weight);
   const double nu = std::max(1.0, double(r.scatter_packs - 1));
-  const Posterior post = integrate(s, m, trusted, 505, nu);
+  std::vector<std::vector<double>> at;
+  std::vector<bool> ran;
+  for (const auto& pt : r.points) at.push_back(units_of(p, pt.values)), ran.push_back(pt.ok);
+  const stats::Feasibility feas(at, ran);
+  const Posterior post = integrate(s, m, trusted, 505, nu, feas);
   for (size_t d = 0; d < np; ++d) {
     bool at_edge = false, at_bound = false;
     out.parameters.push_back(estimate(p.parameters[d], post, d, trusted, at_edge, at_bound));

@@ -3,10 +3,10 @@
 #include <Eigen/Dense>
 #include <boost/math/special_functions/gamma.hpp>
 #include <algorithm>
-#include <sstream>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include "ballast/sim/calibrate/statistics.h"
 #include "ballast/sim/scenarios/hummel.h"
@@ -444,12 +444,18 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   d.baseline = run_campaign(base, runners("baseline", base));
   d.misfit_before = chi2_per_dof_of(d.baseline);
   d.located = locate(base, d.baseline);
-  // A baseline whose posterior's mode could not be run fits only at the edge of what the base model
-  // can do (the recordings pull it to where its samples fail): a sign of missing physics in itself.
-  if (!d.baseline.mode_failure.empty())
-    d.notes.push_back("the baseline fits only at the edge of what the base model can run (a sign of missing physics): its posterior's mode "
-                      "could not be run (" + d.baseline.mode_failure +
-                      "), so its best fit is the run point of lowest chi2");
+  // A baseline whose posterior, as the response surface extrapolates it, lies mostly where the base
+  // model's runs fail, or whose posterior's mode could not be run, fits only at the edge of what the
+  // base model can do (the recordings pull it to where its samples fail): a sign of missing physics.
+  if (!d.baseline.mode_failure.empty() || d.baseline.infeasible_mass >= 0.5) {
+    std::ostringstream m;
+    m.precision(2);
+    m << "the baseline fits only at the edge of what the base model can run (a sign of missing physics): " << 100 * d.baseline.infeasible_mass
+      << " % of its posterior's mass, as the response surface extrapolates it, lies where its runs fail";
+    if (!d.baseline.mode_failure.empty())
+      m << "; its posterior's mode could not be run (" << d.baseline.mode_failure << "), so its best fit is the run point of lowest chi2";
+    d.notes.push_back(m.str());
+  }
   const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
 
   std::vector<size_t> order;

@@ -341,4 +341,64 @@ double box_least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& r, con
   return best;
 }
 
+Feasibility::Feasibility(const std::vector<std::vector<double>>& u, const std::vector<bool>& ran) {
+  const size_t n = u.size();
+  const size_t n_ran = static_cast<size_t>(std::count(ran.begin(), ran.end(), true));
+  if (n == 0 || n_ran == 0 || n_ran == n) return;
+  const size_t p = u.front().size();
+  const Eigen::Index k = static_cast<Eigen::Index>(1 + p);
+  Eigen::MatrixXd x(static_cast<Eigen::Index>(n), k);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(n));
+  for (size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    x(r, 0) = 1.0;
+    for (size_t d = 0; d < p; ++d) x(r, static_cast<Eigen::Index>(1 + d)) = u[i][d] - 0.5;
+    y[r] = ran[i] ? 1.0 : 0.0;
+  }
+  // The ridge: small enough for a sharp boundary between separable points, large enough to keep the
+  // coefficients finite. On test_campaign.cpp's stand-in (a pulverising region, the truth just
+  // beyond it) ridges from 1e-2 to 1e-6 left about as many runs failing (16-18 of 39 on average);
+  // at 0.1 the boundary blurs (a point 0.1 inside it is given 0.6 instead of above 0.99).
+  constexpr double ridge = 1e-3;
+  Eigen::VectorXd pen = Eigen::VectorXd::Constant(k, ridge);
+  pen[0] = 0.0;
+  auto objective = [&](const Eigen::VectorXd& b) {  // the negative log-likelihood plus the ridge
+    const Eigen::VectorXd eta = x * b;
+    double f = 0;
+    for (Eigen::Index i = 0; i < eta.size(); ++i) f += std::log1p(std::exp(-std::abs(eta[i]))) + std::max(0.0, eta[i]) - y[i] * eta[i];
+    return f + 0.5 * b.cwiseProduct(pen).dot(b);
+  };
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(k);
+  b[0] = std::log(double(n_ran) / double(n - n_ran));
+  double f = objective(b);
+  for (int iter = 0; iter < 200; ++iter) {  // Newton's method with step halving (the objective is convex)
+    const Eigen::VectorXd eta = x * b;
+    Eigen::VectorXd prob(eta.size()), w(eta.size());
+    for (Eigen::Index i = 0; i < eta.size(); ++i) {
+      prob[i] = 1.0 / (1.0 + std::exp(-eta[i]));
+      w[i] = std::max(prob[i] * (1.0 - prob[i]), 1e-12);
+    }
+    const Eigen::VectorXd g = x.transpose() * (prob - y) + pen.cwiseProduct(b);
+    Eigen::MatrixXd h = x.transpose() * w.asDiagonal() * x;
+    h.diagonal() += pen;
+    h.diagonal().array() += 1e-12;
+    const Eigen::VectorXd step = h.ldlt().solve(g);
+    double t = 1.0, f_new = objective(b - step);
+    while (!(f_new <= f) && t > 1e-6) t *= 0.5, f_new = objective(b - t * step);
+    if (!(f_new <= f)) break;
+    b -= t * step;
+    const bool converged = f - f_new < 1e-12 * (1.0 + f);
+    f = f_new;
+    if (converged) break;
+  }
+  coef_ = b;
+}
+
+double Feasibility::probability(const std::vector<double>& u) const {
+  if (coef_.size() == 0) return 1.0;
+  double eta = coef_[0];
+  for (size_t d = 0; d < u.size(); ++d) eta += coef_[static_cast<Eigen::Index>(1 + d)] * (u[d] - 0.5);
+  return 1.0 / (1.0 + std::exp(-eta));
+}
+
 }  // namespace ballast::sim::stats

@@ -5,6 +5,7 @@
 // be reported undetermined, and the campaign must not depend on the order in which runs finish.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 
 #include "ballast/sim/calibrate/campaign.h"
 #include "ballast/sim/calibrate/statistics.h"
@@ -190,25 +191,30 @@ TEST_CASE("a campaign refuses points or a scatter taken over that do not fit its
 }
 
 TEST_CASE("a campaign whose posterior mode cannot be run takes the run point of lowest chi2 as its best fit", "[sim][calibrate]") {
-  // The recording lies at a = 2.6; runs with a above 2.5 fail on the first pack (it pulverises), so
-  // the mode, near 2.6, fails, and the best fit must be a point that ran, with its curves, below 2.5.
-  const CalibrationProblem p = problem({2.6, 1.0, 0.5}, 101);
-  const TaskRunner failing = [](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
-                                const std::function<void(size_t)>& done) {
+  // The first runs of the posterior's mode fail on the first pack (it pulverises where no run before
+  // had failed, so nothing could have told), and the best fit must be a point that ran, with its
+  // curves.
+  const CalibrationProblem p = problem({2.0, 1.0, 0.5}, 101);
+  auto first_best = std::make_shared<bool>(true);
+  const TaskRunner failing = [first_best](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results,
+                                          const std::function<void(size_t)>& done) {
     results.resize(tasks.size());
+    const bool failing_batch = !tasks.empty() && tasks.front().keep_curves && *first_best;
     for (size_t i = 0; i < tasks.size(); ++i) {
-      results[i].ok = tasks[i].values[0] <= 2.5 || tasks[i].seed != 1;
+      results[i].ok = !failing_batch || tasks[i].seed != 1;
       if (results[i].ok) results[i].features = simulate(tasks[i].values, tasks[i].seed);
       else results[i].error = "stopped: the sample pulverised";
       done(i);
     }
+    if (failing_batch) *first_best = false;
   };
   const CampaignResult r = run_campaign(p, failing);
   const PointRecord& best = r.points[r.best_point];
   REQUIRE(best.ok);
   CHECK(best.stage == "best");
-  CHECK(best.values[0] <= 2.5);
-  CHECK(best.values[0] > 2.0);
+  CHECK(r.best_point == r.points.size() - 1);
+  CHECK_FALSE(r.points[r.best_point - 1].ok);  // the mode's own point, failed
+  CHECK(std::abs(best.values[0] - 2.0) < 0.2);
   // It is the lowest chi2 of the points that ran.
   for (const auto& pt : r.points)
     if (pt.ok) CHECK(pt.chi2 >= best.chi2 - 1e-9 * std::abs(best.chi2));
@@ -217,4 +223,53 @@ TEST_CASE("a campaign whose posterior mode cannot be run takes the run point of 
   CHECK(said);
   CHECK(r.mode_failure == "stopped: the sample pulverised");
   CHECK(r.misfit.contains("total"));
+}
+
+namespace {
+// Runs fail on the first pack where a > 2.2 (the sample pulverises), as a stiffer model would.
+TaskRunner pulverising_above(double a_max) {
+  return [a_max](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results, const std::function<void(size_t)>& done) {
+    results.resize(tasks.size());
+    for (size_t i = 0; i < tasks.size(); ++i) {
+      results[i].ok = tasks[i].values[0] <= a_max || tasks[i].seed != 1;
+      if (results[i].ok) results[i].features = simulate(tasks[i].values, tasks[i].seed);
+      else results[i].error = "stopped: the sample pulverised";
+      done(i);
+    }
+  };
+}
+}  // namespace
+
+TEST_CASE("a campaign learns where its model cannot run: recordings beyond that edge cost few failed runs and "
+          "are said to pull the model there; recordings inside cost none after the design",
+          "[sim][calibrate]") {
+  for (std::uint64_t rec_seed : {101, 202, 303, 404}) {
+    INFO("recording seed " << rec_seed);
+    {  // The truth (a = 2.3) beyond the edge (2.2): the posterior is confined to where runs succeed.
+      const CampaignResult r = run_campaign(problem({2.3, 1.0, 0.5}, rec_seed), pulverising_above(2.2));
+      size_t after_design = 0, failed = 0;
+      for (const auto& pt : r.points)
+        if (pt.stage != "design") ++after_design, failed += !pt.ok;
+      // Without the feasibility 22 of the 23 points after the design failed (the zoom's box and the
+      // posterior's draws straddling the edge); with it 7-11 of 22-23.
+      CHECK(failed < after_design / 2 + 1);
+      const PointRecord& best = r.points[r.best_point];
+      REQUIRE(best.ok);
+      CHECK(best.values[0] <= 2.2);
+      CHECK(best.values[0] > 2.0);
+      CHECK(r.infeasible_mass > 0.5);
+      bool said = false;
+      for (const auto& n : r.notices) said = said || n.find("the posterior is confined to where the model runs") != std::string::npos;
+      CHECK(said);
+    }
+    {  // Negative control: the truth (a = 1.4) well inside; the same failures above 2.2 change nothing.
+      const CampaignResult r = run_campaign(problem({1.4, 1.0, 0.5}, rec_seed), pulverising_above(2.2));
+      for (const auto& pt : r.points)
+        if (pt.stage != "design") CHECK(pt.ok);
+      CHECK(r.infeasible_mass < 0.001);
+      CHECK(r.mode_failure.empty());
+      CHECK(r.parameters[0].lo95 <= 1.4);
+      CHECK(r.parameters[0].hi95 >= 1.4);
+    }
+  }
 }

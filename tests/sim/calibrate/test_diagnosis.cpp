@@ -305,7 +305,7 @@ TEST_CASE("diagnosis: a base parameter whose steps fail is taken the other way o
 TEST_CASE("diagnosis: a baseline whose best fit cannot be run is said to fit at the edge of its model, and the diagnosis goes on",
           "[sim][calibrate][diagnose]") {
   // Runs with a above 2.5 fail on the first pack; the recordings, made at a = 2.7, pull the baseline
-  // there, so its posterior's mode fails and its best fit is a point that ran.
+  // there: its posterior lies mostly beyond where runs succeed, and its best fit is a point that ran.
   const RunnerFactory base_runners = runners();
   const RunnerFactory failing = [base_runners](const std::string& label, const CalibrationProblem& p) -> TaskRunner {
     TaskRunner run = base_runners(label, p);
@@ -326,5 +326,11 @@ TEST_CASE("diagnosis: a baseline whose best fit cannot be run is said to fit at 
   bool said = false;
   for (const auto& n : d.notes) said = said || n.find("fits only at the edge of what the base model can run") != std::string::npos;
   CHECK(said);
+  CHECK(d.baseline.infeasible_mass >= 0.5);
   CHECK((d.verdict == "mechanism" || d.verdict == "none" || d.verdict == "unexplained"));
+  // Control: recordings made well inside (a = 1.5), the same failures above 2.5: nothing said.
+  Diagnosis inside;
+  REQUIRE_NOTHROW(inside = diagnose(problem({{"a", 1.5}, {"b", 1.0}, {"m", 0.0}, {"q", 0.0}}, 3001), candidates(), DiagnosisSettings{}, failing));
+  for (const auto& n : inside.notes) CHECK(n.find("fits only at the edge") == std::string::npos);
+  CHECK(inside.baseline.infeasible_mass < 0.5);
 }

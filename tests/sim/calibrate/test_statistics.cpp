@@ -2,6 +2,7 @@
 // that reproduces a quadratic, a leave-one-out error that sees a missing term, correlations shrunk
 // as far as the data call for, weighted quantiles, least squares in a box.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "ballast/sim/calibrate/statistics.h"
@@ -254,4 +255,46 @@ TEST_CASE("heavy-tailed scatter: from many Gaussian samples its scale is their c
   }
   CHECK(h.scale(0, 3) * f / std::sqrt(h.scale(0, 0) * h.scale(3, 3) * f * f) == Approx(0.5).margin(0.1));
   CHECK_THROWS(heavy_tailed_scatter(Eigen::MatrixXd::Zero(3, 2), 0.0));
+}
+
+TEST_CASE("feasibility: the boundary learnt from runs separates those that ran from those that failed, and "
+          "misclassifies less of the cube than the nearest run point does",
+          "[sim][calibrate]") {
+  // 20 points of a Latin hypercube in 3 dimensions (six designs); runs fail where u0 > 0.6, whatever
+  // u1 and u2 are. A nearest-neighbour rule is blurred by the two coordinates that do not matter.
+  for (std::uint64_t seed : {7, 8, 9, 10, 11, 12}) {
+    const auto u = maximin_lhs(20, Box::unit(3), seed);
+    std::vector<bool> ran;
+    for (const auto& x : u) ran.push_back(x[0] <= 0.6);
+    const Feasibility f(u, ran);
+    REQUIRE(f.constrains());
+    for (size_t i = 0; i < u.size(); ++i) CHECK(f.feasible(u[i]) == ran[i]);  // every run point as it ran
+    CHECK(f.probability({0.3, 0.5, 0.5}) > 0.99);
+    CHECK(f.probability({0.9, 0.5, 0.5}) < 0.01);
+    size_t wrong = 0, wrong_nearest = 0;
+    const size_t n = 4096;
+    for (size_t i = 1; i <= n; ++i) {
+      const auto x = halton(i, Box::unit(3), 3);
+      const bool truth = x[0] <= 0.6;
+      wrong += f.feasible(x) != truth;
+      double to_ran = 1e9, to_failed = 1e9;
+      for (size_t k = 0; k < u.size(); ++k) {
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d) d2 += (x[d] - u[k][d]) * (x[d] - u[k][d]);
+        double& nearest = ran[k] ? to_ran : to_failed;
+        nearest = std::min(nearest, d2);
+      }
+      wrong_nearest += (to_ran <= to_failed) != truth;
+    }
+    INFO("design seed " << seed << ": misclassified " << double(wrong) / n << " of the cube, nearest run point " << double(wrong_nearest) / n);
+    CHECK(double(wrong) / n < 0.1);   // 3-9 % over these designs
+    CHECK(wrong < wrong_nearest);     // 8-12 %
+  }
+  // With no failure everything is feasible; with no success nothing is known, and everything is too.
+  const auto u = maximin_lhs(20, Box::unit(3), 7);
+  const Feasibility all_ran(u, std::vector<bool>(u.size(), true)), none_ran(u, std::vector<bool>(u.size(), false));
+  CHECK_FALSE(all_ran.constrains());
+  CHECK_FALSE(none_ran.constrains());
+  CHECK(all_ran.feasible({0.9, 0.9, 0.9}));
+  CHECK(none_ran.feasible({0.9, 0.9, 0.9}));
 }

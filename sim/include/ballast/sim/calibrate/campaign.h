@@ -8,6 +8,9 @@
 //   3 zoom       a Latin hypercube over the box that holds the posterior
 //   4 posterior  points drawn from the posterior
 //   5 best       the posterior's mode, run on every packing seed (its curves are kept)
+// The prior is uniform over the part of the box where the model runs, as far as the points run so far
+// tell (stats::Feasibility: nearer a point that ran than one whose runs failed), so that no zoom box,
+// posterior draw or mode is put where samples fail (pulverise) for want of knowing.
 // Between batches a quadratic response surface per feature (fitted to the seed-mean features) stands
 // in for the simulator, and the posterior is integrated by quasi-Monte Carlo importance sampling of
 // it (uniform prior over the box); NLopt's BOBYQA polishes the mode. The misfit of a feature vector
@@ -72,6 +75,11 @@ struct CampaignResult {
   size_t best_point = 0;                    // the "best" stage's point in `points`
   std::string mode_failure;                 // why the posterior's mode could not be run (best_point is then the
                                             // run point of lowest chi2); empty when it ran
+  // The share of the final posterior's mass, as the response surface extrapolates it over the box it
+  // is trusted in, that lies nearer a point whose runs failed than one that ran (stats::Feasibility):
+  // the posterior is confined to where the model runs, and a large share says the recordings pull the
+  // model to where it cannot run.
+  double infeasible_mass = 0.0;
   std::vector<double> recording_features;   // y_rec, all recordings
   std::vector<double> scatter_sd;           // sqrt(diag C)
   std::vector<double> sensor_sd, surrogate_sd;

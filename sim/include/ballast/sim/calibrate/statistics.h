@@ -5,6 +5,7 @@
 //   covariance  the scatter between packs, with its correlations shrunk towards zero by the
 //               optimal intensity (Schäfer–Strimmer) with the jackknife's variance of each correlation
 //   quantiles   of weighted samples
+//   feasibility where in the unit cube the model can run, as far as the runs so far tell
 #pragma once
 #include <Eigen/Dense>
 #include <cstdint>
@@ -83,6 +84,29 @@ struct HeavyTailedScatter {
   int samples = 0;
 };
 HeavyTailedScatter heavy_tailed_scatter(const Eigen::MatrixXd& x, double shrinkage);
+
+// Where the model can run, from the points run so far (their place in the unit cube, and whether
+// they ran on every packing seed): a logistic regression of "ran" on the centred coordinates, with a
+// small ridge (1e-3) on all but the constant. The runs are often separable (samples pulverise beyond
+// some stiffness and strength): the ridge keeps the coefficients finite and puts the boundary between
+// the points that ran and those that failed, about as far from both as it can (the maximum-margin
+// plane, as the ridge goes to zero). A place is feasible where the probability that its runs succeed
+// is at least one half. A plane learns which parameters matter, where a nearest-neighbour rule is
+// blurred by those that do not; it cannot draw a curved or closed region, which a quadratic could,
+// but from a few tens of points a quadratic draws feasible pockets beyond the failures, where no
+// point has been run. With no failed point everything is feasible; with no point that ran nothing is
+// known, and everything is too.
+class Feasibility {
+ public:
+  Feasibility() = default;
+  Feasibility(const std::vector<std::vector<double>>& u, const std::vector<bool>& ran);
+  double probability(const std::vector<double>& u) const;
+  bool feasible(const std::vector<double>& u) const { return probability(u) >= 0.5; }
+  bool constrains() const { return coef_.size() > 0; }  // some point failed and some ran
+
+ private:
+  Eigen::VectorXd coef_;  // constant, then one per coordinate (of u - 0.5)
+};
 
 // The median (the mean of the middle two for an even count); NaN for none.
 double median(std::vector<double> v);

@@ -21,7 +21,10 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features)
 target_include_directories(test_shape SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(test_shape PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(test_shape PRIVATE ${PCL_LIBRARIES})
-catch_discover_tests(test_shape PROPERTIES LABELS unit SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE})
+# A test whose name ctest cannot pass back to Catch (a ';' splits it) would run no test case and pass:
+# that output fails it instead.
+catch_discover_tests(test_shape PROPERTIES LABELS unit SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
+                                           FAIL_REGULAR_EXPRESSION "No test cases matched")
 
 # End-to-end tests of the command line (shell scripts driving build/bin/ballast).
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
@@ -47,7 +50,8 @@ if(SIM_TESTS AND TARGET ballast::sim)
   ballast_target_defaults(test_sim)
   # Passive OpenMP waiting: with two tests sharing the cores, spinning threads slow each other tenfold.
   catch_discover_tests(test_sim PROPERTIES LABELS unit ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE"
-                                           SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE})
+                                           SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
+                                           FAIL_REGULAR_EXPRESSION "No test cases matched")
 endif()
 
 # A ';' in a test name splits it into a CMake list: CTest then runs a filter that matches nothing and

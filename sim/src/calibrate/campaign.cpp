@@ -570,9 +570,9 @@ CampaignResult Campaign::run() {
   s = fit(&zoom);
   post = integrate(s, Misfit(y_rec_, sigma(true), weight_), trusted, 404, nu, feasibility());
 
-  // 5. The best fit, run on every seed with its curves. The mode lies where the nearest run point ran,
-  // but the model may still fail there (its samples pulverise beyond a boundary the runs have not
-  // found yet): the best fit is then the run point of lowest chi2 instead, run again with its curves.
+  // 5. The best fit, run on every seed with its curves. The mode lies where the runs so far say the
+  // model runs, but it may still fail there (its samples pulverise short of the boundary the runs
+  // have drawn): the best fit is then the run point of lowest chi2 instead, run again with its curves.
   size_t best = points_.size();
   std::string mode_failure;
   run_points("best", {post.mode}, {}, true);
@@ -642,13 +642,14 @@ CampaignResult Campaign::run() {
   out.mode_failure = mode_failure;
   out.infeasible_mass = post.infeasible_mass;
   if (post.all_infeasible)
-    notices_.push_back("no sample of the posterior lay nearer a point that ran than one that failed: the posterior is the response "
+    notices_.push_back("no sample of the posterior lay where the runs so far say the model runs: the posterior is the response "
                        "surface's over the whole box, where the model may not run");
   else if (post.infeasible_mass > 0.001) {
     std::ostringstream m;
     m.precision(2);
-    m << 100 * post.infeasible_mass << " % of the posterior's mass, as the response surface extrapolates it, lies nearer a point "
-      << "whose runs failed than one that ran; the posterior is confined to where the model runs";
+    m << 100 * post.infeasible_mass << " % of the posterior's mass, as the response surface extrapolates it, lies where the runs "
+      << "so far say the model fails (a logistic boundary between the points that ran and those that failed); the posterior is "
+      << "confined to where the model runs";
     notices_.push_back(m.str());
   }
   if (!bp.ok) {

@@ -241,7 +241,7 @@ TaskRunner pulverising_above(double a_max) {
 }  // namespace
 
 TEST_CASE("a campaign learns where its model cannot run: recordings beyond that edge cost few failed runs and "
-          "are said to pull the model there; recordings inside cost none after the design",
+          "are said to pull the model there, and recordings inside cost none after the design",
           "[sim][calibrate]") {
   for (std::uint64_t rec_seed : {101, 202, 303, 404}) {
     INFO("recording seed " << rec_seed);

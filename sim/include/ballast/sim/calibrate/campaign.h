@@ -9,8 +9,8 @@
 //   4 posterior  points drawn from the posterior
 //   5 best       the posterior's mode, run on every packing seed (its curves are kept)
 // The prior is uniform over the part of the box where the model runs, as far as the points run so far
-// tell (stats::Feasibility: nearer a point that ran than one whose runs failed), so that no zoom box,
-// posterior draw or mode is put where samples fail (pulverise) for want of knowing.
+// tell (stats::Feasibility: a logistic boundary between the points that ran and those that failed),
+// so that no zoom box, posterior draw or mode is put where samples fail (pulverise) for want of knowing.
 // Between batches a quadratic response surface per feature (fitted to the seed-mean features) stands
 // in for the simulator, and the posterior is integrated by quasi-Monte Carlo importance sampling of
 // it (uniform prior over the box); NLopt's BOBYQA polishes the mode. The misfit of a feature vector
@@ -76,7 +76,7 @@ struct CampaignResult {
   std::string mode_failure;                 // why the posterior's mode could not be run (best_point is then the
                                             // run point of lowest chi2); empty when it ran
   // The share of the final posterior's mass, as the response surface extrapolates it over the box it
-  // is trusted in, that lies nearer a point whose runs failed than one that ran (stats::Feasibility):
+  // is trusted in, that lies where the runs say the model fails (stats::Feasibility):
   // the posterior is confined to where the model runs, and a large share says the recordings pull the
   // model to where it cannot run.
   double infeasible_mass = 0.0;

@@ -21,8 +21,8 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features)
 target_include_directories(test_shape SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(test_shape PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(test_shape PRIVATE ${PCL_LIBRARIES})
-# A test whose name ctest cannot pass back to Catch (a ';' splits it) would run no test case and pass:
-# that output fails it instead.
+# A test whose name ctest cannot pass back to Catch (a ';' splits it into a CMake list, wherever in
+# the name it is) would run no test case and pass: that output fails it instead.
 catch_discover_tests(test_shape PROPERTIES LABELS unit SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
                                            FAIL_REGULAR_EXPRESSION "No test cases matched")
 
@@ -53,16 +53,6 @@ if(SIM_TESTS AND TARGET ballast::sim)
                                            SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
                                            FAIL_REGULAR_EXPRESSION "No test cases matched")
 endif()
-
-# A ';' in a test name splits it into a CMake list: CTest then runs a filter that matches nothing and
-# reports a pass. Refuse such names at configure time.
-file(GLOB_RECURSE ALL_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(src ${ALL_TEST_SOURCES})
-  file(STRINGS ${src} bad REGEX "TEST_CASE\\(\"[^\"]*;")
-  if(bad)
-    message(FATAL_ERROR "${src}: a test name contains ';' (CTest would run nothing and pass): ${bad}")
-  endif()
-endforeach()
 
 # libFuzzer targets, one per reader (scripts/fuzz.sh configures a clang build with BALLAST_FUZZ=ON).
 if(BALLAST_FUZZ)

@@ -434,8 +434,7 @@ stats::Surrogate Campaign::fit(const Box* within) {
   if (use.size() < np_ + 2) {
     std::string why;
     for (const auto& pt : points_)
-      for (const auto& r : pt.runs)
-        if (!r.ok && why.empty()) why = r.error;
+      if (why.empty()) why = pt.first_error();
     throw InputError("calibration: only " + std::to_string(use.size()) + " of " + std::to_string(points_.size()) +
                      " points ran on every seed (too few for a response surface); first failure: " + why);
   }
@@ -606,8 +605,7 @@ CampaignResult Campaign::run() {
     for (const auto& pt : points_)
       if (!pt.ok) {
         ++left_out;
-        for (const auto& r : pt.runs)
-          if (!r.ok && first.empty()) first = r.error;
+        if (first.empty()) first = pt.first_error();
       }
     if (left_out > 0)
       notices_.push_back(std::to_string(left_out) + " of " + std::to_string(points_.size()) +

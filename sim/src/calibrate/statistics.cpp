@@ -356,9 +356,10 @@ Feasibility::Feasibility(const std::vector<std::vector<double>>& u, const std::v
     y[r] = ran[i] ? 1.0 : 0.0;
   }
   // The ridge: small enough for a sharp boundary between separable points, large enough to keep the
-  // coefficients finite. On test_campaign.cpp's stand-in (a pulverising region, the truth just
-  // beyond it) ridges from 1e-2 to 1e-6 left about as many runs failing (16-18 of 39 on average);
-  // at 0.1 the boundary blurs (a point 0.1 inside it is given 0.6 instead of above 0.99).
+  // coefficients finite. On a scratch copy of test_campaign.cpp's stand-in (a pulverising region,
+  // the truth just beyond it; not kept) ridges from 1e-2 to 1e-6 left about as many runs failing
+  // (16-18 of 39 on average); at 0.1 the boundary blurs (test_statistics.cpp's designs give a point
+  // 0.1 inside it 0.6 instead of above 0.99).
   constexpr double ridge = 1e-3;
   Eigen::VectorXd pen = Eigen::VectorXd::Constant(k, ridge);
   pen[0] = 0.0;

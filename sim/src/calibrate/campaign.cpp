@@ -252,6 +252,7 @@ class Campaign {
       floor_.push_back(f.phase == "psd" ? kPsdFloor_percent : kTravelFloor_m);
     }
     total_runs_ = campaign_runs(p, prior);
+    notices_ = p.notices;
     t0_ = std::chrono::steady_clock::now();
   }
 

@@ -295,6 +295,17 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
       le = {{"lab_speed_m_s", *p.settings.lab_speed_m_s},
             {"from", "the median of the recordings' loading speeds: displacement over time from the first sample to the peak"},
             {"per_recording_m_s", speeds}};
+      // Every run loads at one clock: recordings at different speeds are each simulated at the median.
+      const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());
+      if (*hi > 1.1 * *lo) {
+        char m[400];
+        std::snprintf(m, sizeof m,
+                      "the recordings were loaded at different crosshead speeds (%.3g to %.3g mm/min): every run uses their "
+                      "median, %.3g mm/min, as the laboratory's clock, so a rate-dependent law (the viscoelastic normal law, "
+                      "the diagnosis's rate_dependence) sees one speed for all of them; [scenario] lab_speed_m_s chooses it",
+                      6e4 * *lo, 6e4 * *hi, 6e4 * *p.settings.lab_speed_m_s);
+        p.notices.emplace_back(m);
+      }
     } else {
       le = {{"lab_speed_m_s", p.settings.lab_speed()}, {"from", "the default (no recording has a time column)"}};
     }

@@ -112,7 +112,7 @@ TEST_CASE("the press's loading speed from the time column: displacement over tim
   CHECK_FALSE(loading_speed_m_s(read_recording(write("no_time.csv", s))).has_value());
 }
 
-TEST_CASE("calibrate takes the laboratory's speed from the recordings' time columns unless [scenario] sets it", "[sim][calibrate]") {
+TEST_CASE("calibrate takes the laboratory's speed from the recordings' time columns unless [scenario] sets it, and says when they differ", "[sim][calibrate]") {
   // Two recordings: 10 mm and 5 mm in 6 s to the peak.
   const std::string a = write("lab_a.csv", test_curve(',', false, "time [s],displacement [mm],force [kN]"));
   const std::string b = write("lab_b.csv", test_curve(',', false, "time [s],displacement [mm],force [kN]", 10.0, 5.0));
@@ -122,6 +122,11 @@ TEST_CASE("calibrate takes the laboratory's speed from the recordings' time colu
   REQUIRE(measured.settings.lab_speed_m_s.has_value());
   CHECK(*measured.settings.lab_speed_m_s == Approx(0.5 * (0.010 / 6.0 + 0.005 / 6.0)));  // the median of two
   CHECK(measured.config_echo["lab_speed"]["per_recording_m_s"].size() == 2);
+  // 100 and 50 mm/min: one clock for both, and the user is told so.
+  REQUIRE(measured.notices.size() == 1);
+  CHECK(measured.notices[0].find("different crosshead speeds (50 to 100 mm/min)") != std::string::npos);
+  const CalibrationProblem same = read_calibration(write("c3.toml", head + "[scenario]\n" + params), {a, a});
+  CHECK(same.notices.empty());
   const CalibrationProblem given = read_calibration(write("c2.toml", head + "[scenario]\nlab_speed_m_s = 1e-4\n" + params), {a, b});
   CHECK(*given.settings.lab_speed_m_s == 1e-4);
   CHECK(given.config_echo["lab_speed"]["from"] == "[scenario] lab_speed_m_s");

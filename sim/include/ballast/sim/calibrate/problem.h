@@ -65,6 +65,8 @@ struct CalibrationProblem {
   std::map<std::string, double> phase_weights;  // phase -> weight (absent: 1)
   double psd_noise_percent = 1.0;       // a sieve analysis' own error, % passing
   nlohmann::json config_echo;           // every setting as read (calibration.json)
+  // What reading the inputs found worth telling the user (every campaign on the problem repeats them).
+  std::vector<std::string> notices;
 
   // The peaks every run loads to (the recordings', distinct, ascending).
   std::vector<double> peaks_N() const;

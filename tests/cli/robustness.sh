@@ -99,6 +99,18 @@ expect_bad "--out afile: exists and is not a folder" generate --count 2 --out af
 expect_bad "--out afile: exists and is not a folder" stats cube.off --out afile
 expect_bad "--out afile/sub: lies inside" stats cube.off --out afile/sub
 expect_bad "OUT scans: is a folder" export cube.off scans
+# export IN IN rewrote its input (found by scripts/probe-hostile.sh).
+cp cube.off same.off
+expect_bad "is the input file itself" export same.off same.off
+cmp -s cube.off same.off || fail "export onto its input changed the input"
+# A damaged file's 20 MB token was quoted whole in the one-line message (probe-hostile.sh).
+{ printf 'OFF\n8 6 0\n'; head -c 20000000 /dev/zero | tr '\0' '7'; printf ' 0 0\n'; } > long_token.off
+set +e; msg=$("$ballast" info long_token.off 2>&1 >/dev/null); set -e
+[ "${#msg}" -lt 1200 ] && echo "$msg" | grep -qF "bytes left out" || fail "a long token's message is ${#msg} bytes: ${msg:0:200}"
+# Option values: decimal numbers only, and an empty value is never the default (probe-hostile.sh).
+expect_bad "--angle: expected a finite number in decimal notation, got '0x10'" convert cube.off --angle 0x10 --out o_hex
+expect_bad "--units: expected a value, got ''" stats cube.off --units '' --out o_empty
+[ ! -e o_hex ] && [ ! -e o_empty ] || fail "a refused option left an output folder"
 [ "$(cat afile)" = precious ] || fail "the file given as --out was changed"
 
 # An output folder keeps the user's files and gains the whole set; a rerun replaces only its own files.

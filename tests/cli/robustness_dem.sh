@@ -96,6 +96,12 @@ expect_bad "peak" hummel --peak-force 1e9kN --out h_huge
 [ ! -e h_huge ] || fail "a refused hummel run left its output folder"
 # crush-test --kv 0 was exit 1.
 expect_bad "--kv: expected a positive stiffness" crush-test --kv 0 --out c_kv
+# Values a run cannot end with ran on for ever (scripts/probe-hostile.sh): a contact too stiff for any
+# time step, a plate too slow, loading on to 1e19 mm.
+expect_bad "kv: expected a positive normal volumetric stiffness of at most 1e15 N/m^3" crush-test --kv 1.8e19 --out c_kv
+expect_bad "plate speed: expected a speed from 1e-4 to 10 m/s" crush-test --speed 1e-300 --out c_speed
+expect_bad "max displacement: expected a length from 0 to 1 m" crush-test --max-displacement 1.8e19 --out c_disp
+[ ! -e c_kv ] && [ ! -e c_speed ] && [ ! -e c_disp ] || fail "a refused crush test left its output folder"
 expect_bad "--seed: expected an integer from 0 to 18446744073709551615" crush-test --seed -1 --out c_seed
 expect_bad "--seed: expected an integer from 0 to 18446744073709551615" hummel --seed 18446744073709551616 --out h_seed
 

@@ -56,6 +56,8 @@ std::optional<std::string> Args::value(const std::string& name) {
   if (without_value_.count(name)) throw CliError("--" + name + ": missing value");
   auto it = values_.find(name);
   if (it == values_.end()) return std::nullopt;
+  // An empty value ("--units ''") is a mistake, never a way to ask for the default.
+  if (it->second.empty()) throw CliError("--" + name + ": expected a value, got ''");
   return it->second;
 }
 
@@ -104,12 +106,14 @@ void Args::finish() const {
 }
 
 double parse_number(const std::string& text, const std::string& what) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE || !std::isfinite(x))
-    throw CliError(what + ": expected a finite number, got '" + text + "'");
+  // Decimal notation only (from_chars, not strtod): no hexadecimal ('0x10'), no leading blanks, no
+  // 'inf' or 'nan', nothing out of a double's range; a leading '+' is allowed.
+  const char* begin = text.data() + (text.starts_with('+') ? 1 : 0);
+  const char* end = text.data() + text.size();
+  double x = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, x, std::chars_format::general);
+  if (begin == end || ec != std::errc() || ptr != end || !std::isfinite(x) || (text.starts_with('+') && *begin == '-'))
+    throw CliError(what + ": expected a finite number in decimal notation, got '" + text + "'");
   return x;
 }
 

@@ -70,16 +70,16 @@ int main(int argc, char** argv) {
     }
     return command->run(args);
   } catch (const ballast::cli::CliError& e) {
-    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
     return 2;
   } catch (const ballast::sim::InputError& e) {
-    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
     return 2;
   } catch (const ballast::io::IoError& e) {
-    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
     return 2;
   } catch (const ballast::GeometryError& e) {
-    std::cerr << "ballast " << name << ": " << e.what() << "\n";
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "ballast " << name << ": out of memory (an input or a setting too large for this machine)\n";

@@ -2,7 +2,9 @@
 
 namespace ballast::io {
 
-std::string printable(std::string_view text) {
+namespace {
+
+std::string printable_whole(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   auto escape = [&](unsigned char c) {
@@ -39,6 +41,17 @@ std::string printable(std::string_view text) {
     i += static_cast<size_t>(length);
   }
   return out;
+}
+
+}  // namespace
+
+std::string printable(std::string_view text) {
+  // A token quoted from a damaged file can be megabytes long (a 20 MB line of digits): the message
+  // keeps its beginning (the file, the line, what was expected) and its end, and says how much is left out.
+  constexpr size_t kHead = 600, kTail = 200;
+  if (text.size() <= kHead + kTail + 100) return printable_whole(text);
+  return printable_whole(text.substr(0, kHead)) + " [... " + std::to_string(text.size() - kHead - kTail) + " bytes left out ...] " +
+         printable_whole(text.substr(text.size() - kTail));
 }
 
 }  // namespace ballast::io

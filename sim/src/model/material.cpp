@@ -25,8 +25,10 @@ double series(double k1, double k2) { return k1 + k2 > 0.0 ? k1 * k2 / (k1 + k2)
 }  // namespace
 
 void validate_pair_values(double kv, double ks, double phi_deg, const std::string& where) {
-  if (!(std::isfinite(kv) && kv > 0.0))
-    throw InputError(where + ": kv: expected a positive normal volumetric stiffness in N/m^3, got " + num(kv));
+  // At most 1e15 N/m^3 (about a thousand times granite's E over a 3 cm rock): a stiffer contact needs a
+  // time step so small that a run would not end.
+  if (!(std::isfinite(kv) && kv > 0.0 && kv <= 1e15))
+    throw InputError(where + ": kv: expected a positive normal volumetric stiffness of at most 1e15 N/m^3, got " + num(kv));
   if (!(std::isfinite(ks) && ks >= 0.0))
     throw InputError(where + ": ks: expected a non-negative shear stiffness in N/m, got " + num(ks));
   if (!(std::isfinite(phi_deg) && phi_deg >= 0.0 && phi_deg < 90.0))

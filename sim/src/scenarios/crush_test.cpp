@@ -19,9 +19,12 @@ ConvexPolyhedron box_at(const Vec3& lo, const Vec3& hi) {
 }  // namespace
 
 void validate(const CrushTestSettings& s) {
-  if (!(s.plate_speed_m_s > 0.0 && std::isfinite(s.plate_speed_m_s))) throw InputError("plate speed: expected a positive speed in m/s");
-  if (!(s.max_displacement_m >= 0.0)) throw InputError("max displacement: expected a positive length in m (0: 60 % of the rock's height)");
-  if (!(s.max_force_N >= 0.0)) throw InputError("max force: expected a non-negative force in N (0: unused)");
+  // Bounds a run can end within: a plate at 1e-300 m/s, or loading on to 1e16 m, would never stop.
+  if (!(s.plate_speed_m_s >= 1e-4 && s.plate_speed_m_s <= 10.0))
+    throw InputError("plate speed: expected a speed from 1e-4 to 10 m/s, got " + std::to_string(s.plate_speed_m_s));
+  if (!(s.max_displacement_m >= 0.0 && s.max_displacement_m <= 1.0))
+    throw InputError("max displacement: expected a length from 0 to 1 m (0: 60 % of the rock's height)");
+  if (!(s.max_force_N >= 0.0 && s.max_force_N <= 1e8)) throw InputError("max force: expected a force from 0 to 1e8 N (0: unused)");
   if (!(s.hold_s >= 0.0)) throw InputError("hold: expected a non-negative time in s");
   if (s.hold_s > 0.0 && !(s.max_force_N > 0.0)) throw InputError("hold: needs a max force to hold");
   if (!(s.damping >= 0.0 && s.damping < 1.0)) throw InputError("damping: expected a factor from 0 to below 1");

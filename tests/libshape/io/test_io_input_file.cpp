@@ -18,6 +18,8 @@
 using namespace ballast;
 using namespace ballast::test;
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
+using Catch::Matchers::StartsWith;
 
 namespace {
 
@@ -147,7 +149,7 @@ TEST_CASE("io: 1e400 in a shape set names the file, the line, the column and the
   CHECK(io::parse_json_text("t", "{\"a\": [1, {\"b\": null}]}")["a"][1].contains("b"));
 }
 
-TEST_CASE("io: messages quoting a binary file's bytes stay one printable line of valid UTF-8", "[io]") {
+TEST_CASE("io: messages quoting a binary file's bytes stay one short printable line of valid UTF-8", "[io]") {
   CHECK(io::printable("plain text, k\xc3\xa1men") == "plain text, k\xc3\xa1men");
   CHECK(io::printable(std::string("a\nb\0c\x88\xff", 7)) == "a\\x0ab\\x00c\\x88\\xff");
   CHECK(io::printable("\xed\xa0\x80") == "\\xed\\xa0\\x80");  // a UTF-16 surrogate is not UTF-8
@@ -155,4 +157,10 @@ TEST_CASE("io: messages quoting a binary file's bytes stay one printable line of
   const std::string message = io_error_of([&] { io::read_off(dir.write("binary.off", "OFF\n\x01\x88 2\n")); });
   CHECK_THAT(message, Contains("binary.off:2") && Contains("\\x01\\x88"));
   CHECK(message.find('\n') == std::string::npos);
+  // A 20 MB token (a damaged file's line of digits) is quoted by its ends, not whole.
+  const std::string lines = "OFF\n8 6 0\n" + std::string(20'000'000, '7') + " 0 0\n";
+  const std::string long_token = io_error_of([&] { io::read_off(dir.write("long.off", lines)); });
+  CHECK(long_token.size() < 1000);
+  CHECK_THAT(long_token, StartsWith(dir.file("long.off") + ":3") && Contains("bytes left out ...] 7777") && EndsWith("'"));
+  CHECK(io::printable(std::string(900, 'a')) == std::string(900, 'a'));
 }

@@ -1,5 +1,6 @@
 // `ballast export IN OUT`: converts a shape set between formats (chosen by extension), or writes a
 // VTK file for ParaView.
+#include <filesystem>
 #include <iostream>
 
 #include "../commands.h"
@@ -22,6 +23,9 @@ int run(Args& args) {
   const std::string& in = args.positionals()[0];
   const std::string& out = args.positionals()[1];
   io::check_output_file(out);  // before reading: a folder or a missing folder as OUT is bad usage
+  std::error_code same_ec;
+  if (std::filesystem::exists(out) && std::filesystem::equivalent(in, out, same_ec))
+    throw CliError("OUT " + out + " is the input file itself: write the export to another file");
   const io::ShapeSet set = io::read_shapes_any(in);
   if (ends_with(out, ".vtp")) {
     std::vector<ConvexPolyhedron> shapes;

@@ -12,7 +12,8 @@ namespace ballast::io {
 
 // Messages quote what a file holds ("got 'x1'"), and a binary or corrupt file holds anything: the
 // message is made one printable line of valid UTF-8 (control characters and invalid bytes become
-// \xNN), so that it can be printed and stored in a JSON report as it is.
+// \xNN), so that it can be printed and stored in a JSON report as it is; a text longer than 900
+// bytes keeps its first 600 and last 200 and says how many are left out between them.
 std::string printable(std::string_view text);
 
 class IoError : public std::runtime_error {

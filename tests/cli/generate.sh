@@ -89,7 +89,7 @@ expect_error() {  # expected-code pattern command...
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
   printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
 }
-expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading "" --out "$tmp/e"
+expect_error 2 "--grading: expected a value, got ''" "$ballast" generate --count 5 --grading "" --out "$tmp/e"
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 32/22 --out "$tmp/e"
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 22/22 --out "$tmp/e"
 expect_error 2 "--count: expected an integer from 1 to 10000000, got 0" "$ballast" generate --count 0 --out "$tmp/e"

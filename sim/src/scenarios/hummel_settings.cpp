@@ -25,6 +25,11 @@ void validate(const HummelSettings& s) {
   pos(s.settle_kinetic_J, "settle_kinetic_J");
   pos(s.settle_max_s, "settle_max_s");
   pos(s.plate_speed_m_s, "plate_speed_m_s");
+  // A press slower than this would not end its loading in any run time; a faster one is no press.
+  if (!(s.plate_speed_m_s >= 1e-4 && s.plate_speed_m_s <= 10.0))
+    throw InputError("plate_speed_m_s: expected a crosshead speed from 1e-4 to 10 m/s");
+  if (s.unload_speed_m_s != 0.0 && !(s.unload_speed_m_s >= 1e-4 && s.unload_speed_m_s <= 10.0))
+    throw InputError("unload_speed_m_s: expected 0 (plate_speed_m_s) or a crosshead speed from 1e-4 to 10 m/s");
   if (s.tube_segments < 3) throw InputError("tube_segments: expected at least 3");
   if (!(s.plate_clearance_m >= 0.0 && s.plate_clearance_m < 0.5 * inner_radius(s)))
     throw InputError("plate_clearance_m: expected a gap from 0 to half the tube's inner radius, m");

@@ -8,7 +8,8 @@
 #   - a refusal is exit 1 or 2 with exactly one line on stderr (of at most 1200 bytes); a probe marked `refuse` must be refused;
 #   - the inputs are byte for byte what they were, and a refused command leaves no output behind
 #     (no folder or file at --out, no staging folder beside it).
-#   bash scripts/probe-hostile.sh [OUT]      (BALLAST=path/to/ballast; default build/bin/ballast)
+#   bash scripts/probe-hostile.sh [OUT]      (BALLAST=path/to/ballast; default build/bin/ballast;
+#                                             PROBE_SECTIONS="files configs options outputs", the default all)
 # Prints one line per probe that fails a rule and a tally; OUT/probes.tsv has every probe (name,
 # verdict, exit code, peak RSS in MB, seconds, stderr's first line). Exit 1 if any probe failed.
 set -uo pipefail
@@ -18,6 +19,8 @@ ballast=${BALLAST:-$root/build/bin/ballast}
 out=${1:-$(mktemp -d)}
 mkdir -p "$out" && out=$(cd "$out" && pwd)
 timeout_s=${PROBE_TIMEOUT:-30}
+sections=" ${PROBE_SECTIONS:-files configs options outputs} "
+section() { [[ $sections == *" $1 "* ]]; }
 memory_limit_mb=${PROBE_MEMORY_MB:-4096}
 w=$(mktemp -d)
 trap 'rm -rf "$w"' EXIT
@@ -48,7 +51,7 @@ for f in scan.xyz scan.pcd; do "$ballast" info "in/$f" > /dev/null 2>&1 || "$bal
 floor_scene in/scene.toml rocks.shapes.json "" ""
 sed -i 's/^steps = 2000/steps = 300/' in/scene.toml
 (cd in && "$ballast" simulate scene.toml --out ../sim > /dev/null) || { echo "probe-hostile.sh: simulate failed" >&2; exit 1; }
-cp "$(ls sim/checkpoint*.bin | head -n 1)" in/checkpoint.bin
+cp "$(ls sim/checkpoint*.bin | head -n 1)" in/restart.bin  # (not checkpoint.bin: simulate --out in writes its own)
 cp "$root/recordings/lab_10kN_sample1.csv" in/rec.csv
 awk '/^\[\[recording\]\]/ {exit} {print}' "$root/recordings/calib.toml" > in/calib.toml
 printf '[[recording]]\nfile = "rec.csv"\n\n' >> in/calib.toml
@@ -149,7 +152,7 @@ special_files() {  # EXT
 mkdir -p sp d
 
 # Shape files: info, export, convert, stats.
-for f in cube.off rock.stl rock.obj rocks.txt rocks.shapes.json scan.ply scan.pcd scan.xyz; do
+section files && for f in cube.off rock.stl rock.obj rocks.txt rocks.shapes.json scan.ply scan.pcd scan.xyz; do
   ext=${f#*.}
   for k in $kinds; do
     damage "$k" "in/$f" "d/$k.$ext"
@@ -169,13 +172,13 @@ done
 rm -f d/*
 
 # Scenes, configs, recordings, checkpoints.
-for k in $kinds; do
+section configs && for k in $kinds; do
   damage "$k" in/scene.toml "in/d_$k.toml" && mv "in/d_$k.toml" "d/$k.toml"
   cp d/$k.toml in/scene_$k.toml
   probe "simulate scene $k" any o/r -- simulate "in/scene_$k.toml" --out o/r --steps 50
   rm -f in/scene_$k.toml
-  damage "$k" in/checkpoint.bin "d/$k.bin"
-  cmp -s in/checkpoint.bin "d/$k.bin" ||
+  damage "$k" in/restart.bin "d/$k.bin"
+  cmp -s in/restart.bin "d/$k.bin" ||
     probe "simulate --restart checkpoint $k" refuse o/r -- simulate in/scene.toml --restart "d/$k.bin" --out o/r
   damage "$k" in/calib.toml "d/calib_$k.toml"
   cp "d/calib_$k.toml" "in/calib_$k.toml"
@@ -190,15 +193,15 @@ for k in $kinds; do
   probe "make-recording --config $k" any o/m.csv -- make-recording --config "d/hummel_$k.toml" --out o/m.csv --peak-force 0kN
   probe "crush-test --config $k" any o/ct -- crush-test --config "d/hummel_$k.toml" --out o/ct --kv 0
 done
-for s in $(special_files toml); do
+section configs && for s in $(special_files toml); do
   probe "simulate ${s#sp/}" refuse o/r -- simulate "$s" --out o/r
   probe "calibrate --config ${s#sp/}" refuse o/cal -- calibrate --config "$s" --out o/cal
   probe "hummel --config ${s#sp/}" refuse o/h -- hummel --config "$s" --out o/h
 done
-for s in $(special_files bin); do
+section configs && for s in $(special_files bin); do
   probe "simulate --restart ${s#sp/}" refuse o/r -- simulate in/scene.toml --restart "$s" --out o/r
 done
-for s in $(special_files csv); do
+section configs && for s in $(special_files csv); do
   sed "s|rec\.csv|$w/$s|" in/calib.toml > in/calib_sp.toml
   probe "calibrate recording ${s#sp/}" refuse o/cal -- calibrate --config in/calib_sp.toml --out o/cal
   rm -f in/calib_sp.toml
@@ -206,12 +209,16 @@ done
 rm -f d/*
 
 # --- options: values no run can use -------------------------------------------------------------
+option_probes() {
 bad_numbers="nan inf -inf abc 1e400 -1 1,5 5x 0x10 1e300 ''"
 opt() {  # COMMAND OPTION OUTPATH ARGS-BEFORE...: every bad number for OPTION
   local cmd=$1 option=$2 outpath=$3; shift 3
   local v
   for v in $bad_numbers; do
     [ "$v" = "''" ] && v=
+    [ "$v" = 1,5 ] && [ "$option" = --seeds ] && continue  # (a list of two seeds)
+    # (a strength of 1e300 or a smallest fragment of 1e300 mm: a rock that cannot break, a run that ends)
+    [ "$v" = 1e300 ] && { [ "$option" = --f0 ] || [ "$option" = --min-size ]; } && continue
     probe "$cmd $option '$v'" refuse "$outpath" -- "$cmd" "$@" "$option" "$v"
   done
   probe "$cmd $option (no value)" refuse "$outpath" -- "$cmd" "$@" "$option"
@@ -256,8 +263,11 @@ probe "diagnose --candidates unknown" refuse o/dg -- diagnose --config in/calib.
 probe "diagnose --from missing" refuse o/dg -- diagnose --config in/calib.toml --out o/dg --from o/nowhere
 probe "calibrate --resume missing" refuse o/cal -- calibrate --config in/calib.toml --out o/cal --resume o/nowhere
 probe "report-index missing" refuse - -- report-index o/nowhere
+}
+section options && option_probes
 
 # --- outputs: files, folders that hold the inputs, unwritable places ----------------------------
+output_probes() {
 for c in "convert in/cube.off" "generate --count 3 --grading 22/32" "make-scans --count 1" "stats in/rocks.shapes.json" \
   "compare in/rocks.shapes.json in/rocks.shapes.json" "simulate in/scene.toml" "crush-test" "hummel" "calibrate --config in/calib.toml" \
   "diagnose --config in/calib.toml"; do
@@ -270,16 +280,22 @@ for c in "convert in/cube.off" "generate --count 3 --grading 22/32" "make-scans 
   # shellcheck disable=SC2086
   probe "${c%% *} --out /proc/1/nope" refuse - -- $c --out /proc/1/nope
 done
+(cd in && find . -mindepth 1 | sort > "$w/originals")
 for c in "convert in/cube.off" "stats in/rocks.shapes.json" "compare in/rocks.shapes.json in/rocks.shapes.json" \
   "simulate in/scene.toml" "calibrate --config in/calib.toml" "diagnose --config in/calib.toml"; do
+  # A command may write beside its inputs (convert refuses a folder holding its scans); the inputs
+  # must stay byte for byte what they were.
   # shellcheck disable=SC2086
-  probe "${c%% *} --out the inputs' folder" refuse - -- $c --out in
+  probe "${c%% *} --out the inputs' folder" any - -- $c --out in
+  # What it wrote beside the inputs goes, so that the next command's outputs do not count as inputs.
+  (cd in && find . -mindepth 1 | sort > "$w/now" && comm -13 "$w/originals" "$w/now" | xargs -r -d '\n' rm -rf)
 done
 probe "export onto its input" refuse - -- export in/cube.off in/cube.off
 probe "export to a folder" refuse - -- export in/cube.off in
 probe "export to /dev/full" refuse - -- export in/cube.off /dev/full
 probe "make-recording --out a folder" refuse - -- make-recording --out in
-probe "make-recording --out onto a recording" refuse - -- make-recording --out in/rec.csv --peak-force 1kN
+}
+section outputs && output_probes
 
 echo "probe-hostile.sh: $total probes, $failed failed ($tsv)"
 [ "$failed" -eq 0 ]

@@ -103,6 +103,8 @@ expect_bad "plate speed: expected a speed from 1e-4 to 10 m/s" crush-test --spee
 expect_bad "max displacement: expected a length from 0 to 1 m" crush-test --max-displacement 1.8e19 --out c_disp
 [ ! -e c_kv ] && [ ! -e c_speed ] && [ ! -e c_disp ] || fail "a refused crush test left its output folder"
 expect_bad "plate_speed_m_s: expected a crosshead speed from 1e-4 to 10 m/s" hummel --speed 1e-300 --out h_speed
+# --index without --shapes was silently ignored (probe-hostile.sh).
+expect_bad "--index picks a rock of --shapes SET" crush-test --index -1 --out c_index
 [ ! -e h_speed ] || fail "a refused Hummel test left its output folder"
 expect_bad "--seed: expected an integer from 0 to 18446744073709551615" crush-test --seed -1 --out c_seed
 expect_bad "--seed: expected an integer from 0 to 18446744073709551615" hummel --seed 18446744073709551616 --out h_seed

@@ -18,6 +18,7 @@ int run(Args& args) {
   const std::string out = args.value_or("out", "");
   const auto config = args.value("config");
   const auto shapes = args.value("shapes");
+  const bool index_given = args.value("index").has_value();
   const long index = args.integer("index", 0);
   const std::uint64_t seed = args.seed("seed", 1);
   const auto speed = args.value("speed");
@@ -34,6 +35,7 @@ int run(Args& args) {
   args.finish();
   if (!args.positionals().empty()) throw CliError("unexpected argument '" + args.positionals()[0] + "' (see --help)");
   if (out.empty()) throw CliError("--out DIR is required");
+  if (index_given && !shapes) throw CliError("--index picks a rock of --shapes SET; without --shapes the rock is generated");
   // Checked before any work (an existing file is exit 2); the outputs appear together at the end.
   io::OutputSet outputs(out);
   if (config) outputs.protect({*config});

@@ -21,7 +21,7 @@ ConvexPolyhedron box_at(const Vec3& lo, const Vec3& hi) {
 void validate(const CrushTestSettings& s) {
   // Bounds a run can end within: a plate at 1e-300 m/s, or loading on to 1e16 m, would never stop.
   if (!(s.plate_speed_m_s >= 1e-4 && s.plate_speed_m_s <= 10.0))
-    throw InputError("plate speed: expected a speed from 1e-4 to 10 m/s, got " + std::to_string(s.plate_speed_m_s));
+    throw InputError("plate speed: expected a speed from 1e-4 to 10 m/s");
   if (!(s.max_displacement_m >= 0.0 && s.max_displacement_m <= 1.0))
     throw InputError("max displacement: expected a length from 0 to 1 m (0: 60 % of the rock's height)");
   if (!(s.max_force_N >= 0.0 && s.max_force_N <= 1e8)) throw InputError("max force: expected a force from 0 to 1e8 N (0: unused)");

@@ -173,15 +173,13 @@ rm -f d/*
 
 # Scenes, configs, recordings, checkpoints.
 section configs && for k in $kinds; do
-  damage "$k" in/scene.toml "in/d_$k.toml" && mv "in/d_$k.toml" "d/$k.toml"
-  cp d/$k.toml in/scene_$k.toml
+  damage "$k" in/scene.toml "in/scene_$k.toml"  # (beside the scene: it names its rocks' file relative to itself)
   probe "simulate scene $k" any o/r -- simulate "in/scene_$k.toml" --out o/r --steps 50
   rm -f in/scene_$k.toml
   damage "$k" in/restart.bin "d/$k.bin"
   cmp -s in/restart.bin "d/$k.bin" ||
     probe "simulate --restart checkpoint $k" refuse o/r -- simulate in/scene.toml --restart "d/$k.bin" --out o/r
-  damage "$k" in/calib.toml "d/calib_$k.toml"
-  cp "d/calib_$k.toml" "in/calib_$k.toml"
+  damage "$k" in/calib.toml "in/calib_$k.toml"
   probe "calibrate calib.toml $k" any o/cal -- calibrate --config "in/calib_$k.toml" --out o/cal --threads 1
   rm -f "in/calib_$k.toml"
   damage "$k" in/rec.csv "in/rec_$k.csv"

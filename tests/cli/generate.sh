@@ -7,7 +7,7 @@
 "$ballast" generate --help | grep -q 'usage: ballast generate' || fail "generate --help"
 
 out=$("$ballast" generate --count 40 --grading 22/32 --form mixed:0.3 --seed 5 --out "$tmp/a" --off)
-echo "$out" | grep -q 'wrote 40 rocks' || fail "summary: $out"
+grep -q 'wrote 40 rocks' <<< "$out" || fail "summary: $out"
 [ -s "$tmp/a/rocks.shapes.json" ] || fail "no shape set"
 [ "$(ls "$tmp/a/off" | grep -c '\.off$')" -eq 40 ] || fail "expected 40 OFF files"
 "$ballast" generate --count 40 --grading 22/32 --form mixed:0.3 --seed 5 --out "$tmp/b" >/dev/null
@@ -48,9 +48,9 @@ EOT
 # --match: distances before and after, settings found, all recorded.
 "$ballast" generate --count 60 --form flat --hard-core 0.3 --seed 9 --out "$tmp/target" >/dev/null
 out=$("$ballast" generate --count 20 --match "$tmp/target/rocks.shapes.json" --match-evaluations 30 --seed 2 --out "$tmp/fit")
-echo "$out" | grep -q 'settings found: hard-core ratio' || fail "--match summary: $out"
+grep -q 'settings found: hard-core ratio' <<< "$out" || fail "--match summary: $out"
 echo "$out" | grep -Eq '^  flatness +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+$' || fail "--match table: $out"
-echo "$out" | grep -q 'counts after the filter: faces smaller than 1 %' || fail "--match filter line: $out"
+grep -q 'counts after the filter: faces smaller than 1 %' <<< "$out" || fail "--match filter line: $out"
 python3 - "$tmp/fit/rocks.shapes.json" <<'EOT' || fail "--match provenance"
 import json, sys
 s = json.load(open(sys.argv[1]))

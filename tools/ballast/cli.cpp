@@ -1,6 +1,5 @@
 #include "cli.h"
 
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>

@@ -62,6 +62,11 @@ int main(int argc, char** argv) {
     std::cerr << "ballast: unknown command '" << name << "' (see ballast --help)\n";
     return 2;
   }
+  // Bad usage or input: one printable line, exit 2 (README).
+  const auto refuse = [&](const std::exception& e) {
+    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
+    return 2;
+  };
   try {
     ballast::cli::Args args(std::vector<std::string>(argv + 2, argv + argc), command->flags);
     if (args.help_requested()) {
@@ -70,17 +75,13 @@ int main(int argc, char** argv) {
     }
     return command->run(args);
   } catch (const ballast::cli::CliError& e) {
-    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
-    return 2;
+    return refuse(e);
   } catch (const ballast::sim::InputError& e) {
-    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
-    return 2;
+    return refuse(e);
   } catch (const ballast::io::IoError& e) {
-    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
-    return 2;
+    return refuse(e);
   } catch (const ballast::GeometryError& e) {
-    std::cerr << "ballast " << name << ": " << ballast::io::printable(e.what()) << "\n";
-    return 2;
+    return refuse(e);
   } catch (const std::bad_alloc&) {
     std::cerr << "ballast " << name << ": out of memory (an input or a setting too large for this machine)\n";
     return 1;

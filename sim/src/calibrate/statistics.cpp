@@ -358,8 +358,9 @@ Feasibility::Feasibility(const std::vector<std::vector<double>>& u, const std::v
   // The ridge: small enough for a sharp boundary between separable points, large enough to keep the
   // coefficients finite. On a scratch copy of test_campaign.cpp's stand-in (a pulverising region,
   // the truth just beyond it; not kept) ridges from 1e-2 to 1e-6 left about as many runs failing
-  // (16-18 of 39 on average); at 0.1 the boundary blurs (test_statistics.cpp's designs give a point
-  // 0.1 inside it 0.6 instead of above 0.99).
+  // (16-18 of 39 on average); at 0.1 the boundary blurs (in a scratch run of test_statistics.cpp's
+  // designs with that ridge, not kept, a point 0.1 inside it got 0.6; at 1e-3 that test asserts a
+  // point 0.3 inside gets above 0.99).
   constexpr double ridge = 1e-3;
   Eigen::VectorXd pen = Eigen::VectorXd::Constant(k, ridge);
   pen[0] = 0.0;

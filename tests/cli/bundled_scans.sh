@@ -40,7 +40,7 @@ expect_error() {  # pattern command...
   set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
   [ "$rc" -eq 2 ] || fail "exit $rc (wanted 2) for: $*"
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
-  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+  grep -q -- "$pattern" <<<"$msg" || fail "message '$msg' lacks '$pattern'"
 }
 expect_error "only with --rocks voronoi" "$ballast" make-scans --out "$tmp/x" --chips 3
 expect_error "only with --rocks tangent" "$ballast" make-scans --out "$tmp/x" --rocks voronoi --faces 8:12

@@ -8,17 +8,17 @@ source "$(dirname "$0")/lib/resources.sh"
 need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # `ballast compare` plots with it
 artefacts="$(cd "$(dirname "$ballast")/.." && pwd)/test-artefacts/compare"
 
-"$ballast" --help | grep -q '^  stats ' || fail "--help lists stats"
-"$ballast" --help | grep -q '^  compare ' || fail "--help lists compare"
-"$ballast" stats --help | grep -q 'usage: ballast stats' || fail "stats --help"
-"$ballast" compare --help | grep -q 'usage: ballast compare' || fail "compare --help"
+grep -q '^  stats ' <<<"$("$ballast" --help)" || fail "--help lists stats"
+grep -q '^  compare ' <<<"$("$ballast" --help)" || fail "--help lists compare"
+grep -q 'usage: ballast stats' <<<"$("$ballast" stats --help)" || fail "stats --help"
+grep -q 'usage: ballast compare' <<<"$("$ballast" compare --help)" || fail "compare --help"
 
 "$ballast" generate --count 80 --form equant --seed 11 --out "$tmp/eq" >/dev/null
 "$ballast" generate --count 80 --form flat --seed 12 --out "$tmp/flat" >/dev/null
 
 # --- stats: one set
 out=$("$ballast" stats "$tmp/eq/rocks.shapes.json" --out "$tmp/s1" 2>/dev/null)
-echo "$out" | grep -q 'eq/rocks.shapes.json *80 ' || fail "stats summary line: $out"
+grep -q 'eq/rocks.shapes.json *80 ' <<<"$out" || fail "stats summary line: $out"
 [ "$(wc -l < "$tmp/s1/shapes.csv")" -eq 81 ] || fail "shapes.csv: one header and 80 rows"
 python3 - "$tmp/s1" <<'EOT' || fail "stats contents"
 import csv, json, sys
@@ -68,9 +68,9 @@ EOT
 
 # --- compare
 out=$("$ballast" compare "$tmp/eq/rocks.shapes.json" "$tmp/eq/rocks.shapes.json" --out "$tmp/same" 2>/dev/null)
-echo "$out" | grep -q '^0 of [0-9]* statistics differ' || fail "compare(A, A): $out"
+grep -q '^0 of [0-9]* statistics differ' <<<"$out" || fail "compare(A, A): $out"
 out=$("$ballast" compare "$tmp/eq/rocks.shapes.json" "$tmp/flat/rocks.shapes.json" --out "$tmp/c" --label-a equant --label-b flat 2>/dev/null)
-echo "$out" | grep -q 'faces (filtered)' || fail "seed table: $out"
+grep -q 'faces (filtered)' <<<"$out" || fail "seed table: $out"
 [ -s "$tmp/c/report.html" ] && [ -s "$tmp/c/compare.json" ] || fail "compare outputs"
 python3 - "$tmp/c/compare.json" "$tmp/same/compare.json" <<'EOT' || fail "compare.json contents"
 import json, sys
@@ -98,7 +98,7 @@ grep -Eq '(src|href)="https?:' "$html" && fail "report: external resource"
 # 1000x off is refused until its unit is stated.
 "$ballast" export "$tmp/eq/rocks.shapes.json" "$tmp/eq_mm.shapes.json" --units mm >/dev/null
 out=$("$ballast" compare "$tmp/eq/rocks.shapes.json" "$tmp/eq_mm.shapes.json" --out "$tmp/u" 2>/dev/null)
-echo "$out" | grep -q 'note: Units differ: A is in m and B in mm' || fail "unit conversion stated: $out"
+grep -q 'note: Units differ: A is in m and B in mm' <<<"$out" || fail "unit conversion stated: $out"
 python3 - "$tmp/u/compare.json" <<'EOT' || fail "mm set compared after conversion"
 import json, sys
 c = json.load(open(sys.argv[1]))
@@ -122,7 +122,7 @@ expect_error() {  # expected-code pattern command...
   msg=$(cat "$tmp/stderr")
   [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
-  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+  grep -q -- "$pattern" <<<"$msg" || fail "message '$msg' lacks '$pattern'"
 }
 expect_error 2 "declares no length unit: state it with --units-a mm" "$ballast" compare "$tmp/rock_mm.off" "$tmp/eq/rocks.shapes.json" --out "$tmp/e"
 expect_error 2 "declares its units as \"m\"" "$ballast" compare "$tmp/eq/rocks.shapes.json" "$tmp/flat/rocks.shapes.json" --units-a mm --out "$tmp/e"

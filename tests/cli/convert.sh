@@ -70,7 +70,7 @@ assert shapes["provenance"]["options"]["max_faces"] == 40
 PY
 
 # The set reads back with `ballast info`.
-"$ballast" info "$tmp/out/shapes.shapes.json" | grep -q '5 shapes' || fail "info cannot read the converted set"
+grep -q '5 shapes' <<<"$("$ballast" info "$tmp/out/shapes.shapes.json")" || fail "info cannot read the converted set"
 
 # Options: --max-faces caps the count; --units mm on a metre file warns of an implausible size.
 "$ballast" convert "$tmp/scans/synth_001"*.ply --out "$tmp/capped" --max-faces 6 --quiet

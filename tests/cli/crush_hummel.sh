@@ -3,8 +3,8 @@
 # curves asserted, mass conservation through every break, and bad input refused in one line.
 . "$(dirname "$0")/lib/preamble.sh"
 
-"$ballast" crush-test --help | grep -q 'usage: ballast crush-test' || fail "crush-test --help"
-"$ballast" hummel --help | grep -q 'usage: ballast hummel' || fail "hummel --help"
+grep -q 'usage: ballast crush-test' <<<"$("$ballast" crush-test --help)" || fail "crush-test --help"
+grep -q 'usage: ballast hummel' <<<"$("$ballast" hummel --help)" || fail "hummel --help"
 
 source "$(dirname "$0")/lib/resources.sh"
 # The plots and the Hummel report need gnuplot: without it the crush test runs with --no-plot and the

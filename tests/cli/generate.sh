@@ -3,8 +3,8 @@
 # and every bad input is one line with a non-zero exit.
 . "$(dirname "$0")/lib/preamble.sh"
 
-"$ballast" --help | grep -q 'generate' || fail "--help lists generate"
-"$ballast" generate --help | grep -q 'usage: ballast generate' || fail "generate --help"
+grep -q 'generate' <<<"$("$ballast" --help)" || fail "--help lists generate"
+grep -q 'usage: ballast generate' <<<"$("$ballast" generate --help)" || fail "generate --help"
 
 out=$("$ballast" generate --count 40 --grading 22/32 --form mixed:0.3 --seed 5 --out "$tmp/a" --off)
 grep -q 'wrote 40 rocks' <<< "$out" || fail "summary: $out"
@@ -49,7 +49,7 @@ EOT
 "$ballast" generate --count 60 --form flat --hard-core 0.3 --seed 9 --out "$tmp/target" >/dev/null
 out=$("$ballast" generate --count 20 --match "$tmp/target/rocks.shapes.json" --match-evaluations 30 --seed 2 --out "$tmp/fit")
 grep -q 'settings found: hard-core ratio' <<< "$out" || fail "--match summary: $out"
-echo "$out" | grep -Eq '^  flatness +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+$' || fail "--match table: $out"
+grep -Eq '^  flatness +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+$' <<<"$out" || fail "--match table: $out"
 grep -q 'counts after the filter: faces smaller than 1 %' <<< "$out" || fail "--match filter line: $out"
 python3 - "$tmp/fit/rocks.shapes.json" <<'EOT' || fail "--match provenance"
 import json, sys
@@ -87,7 +87,7 @@ expect_error() {  # expected-code pattern command...
   set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
   [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
-  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+  grep -q -- "$pattern" <<<"$msg" || fail "message '$msg' lacks '$pattern'"
 }
 expect_error 2 "--grading: expected a value, got ''" "$ballast" generate --count 5 --grading "" --out "$tmp/e"
 expect_error 2 "--grading: expected LOWER/UPPER" "$ballast" generate --count 5 --grading 32/22 --out "$tmp/e"

@@ -23,12 +23,12 @@ OFF
 4 4 5 7 6
 EOT
 
-"$ballast" --version | grep -q '^ballast [0-9]' || fail "--version"
-"$ballast" --help | grep -q 'info' || fail "--help lists commands"
-"$ballast" info --help | grep -q 'usage: ballast info' || fail "info --help"
+grep -q '^ballast [0-9]' <<<"$("$ballast" --version)" || fail "--version"
+grep -q 'info' <<<"$("$ballast" --help)" || fail "--help lists commands"
+grep -q 'usage: ballast info' <<<"$("$ballast" info --help)" || fail "info --help"
 
 out=$("$ballast" info "$tmp/cube.off")
-echo "$out" | grep -Eq 'cube +6 +8 +12 +1000000\.0000' || fail "info row: $out"
+grep -Eq 'cube +6 +8 +12 +1000000\.0000' <<<"$out" || fail "info row: $out"
 
 for ext in shapes.json obj stl txt vtp; do
   "$ballast" export "$tmp/cube.off" "$tmp/cube.$ext" >/dev/null || fail "export .$ext"
@@ -50,7 +50,7 @@ expect_error() {  # expected-code pattern command...
   set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
   [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
-  printf '%s' "$msg" | grep -q "$pattern" || fail "message '$msg' lacks '$pattern'"
+  grep -q "$pattern" <<<"$msg" || fail "message '$msg' lacks '$pattern'"
 }
 expect_error 2 "unknown command" "$ballast" frobnicate
 expect_error 2 "cannot open" "$ballast" info "$tmp/missing.off"

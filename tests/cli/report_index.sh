@@ -8,8 +8,8 @@
 source "$(dirname "$0")/lib/resources.sh"
 need_program gnuplot_bin gnuplot-nox gnuplot || test_done  # the pipeline's `ballast compare` plots with it
 
-"$ballast" --help | grep -q '^  report-index' || fail "--help lists report-index"
-"$ballast" report-index --help | grep -q 'usage: ballast report-index DIR' || fail "report-index --help"
+grep -q '^  report-index' <<<"$("$ballast" --help)" || fail "--help lists report-index"
+grep -q 'usage: ballast report-index DIR' <<<"$("$ballast" report-index --help)" || fail "report-index --help"
 
 out=$tmp/out
 mkdir -p "$out/logs"
@@ -27,7 +27,7 @@ rm -rf "$out/hummel"  # the Hummel stage is not part of this test's pipeline: it
 printf 'convert 1.5\nstats 0.25\ngenerate 12.0\ncompare 2.0\n' >"$tmp/times.txt"
 
 msg=$("$ballast" report-index "$out" --times "$tmp/times.txt")
-echo "$msg" | grep -q "wrote $out/index.html: 4 of 7 stages (convert, stats, generate, compare); not run: hummel, calibrate, diagnose" \
+grep -q "wrote $out/index.html: 4 of 7 stages (convert, stats, generate, compare); not run: hummel, calibrate, diagnose" <<<"$msg" \
   || fail "summary line: $msg"
 html=$out/index.html
 [ -s "$html" ] || fail "no index.html"
@@ -118,7 +118,7 @@ EOT
 rm -rf "$out/compare"
 touch -d '2000-01-01' "$out/stats/summary.json"
 msg=$("$ballast" report-index "$out") || fail "report-index with compare removed"
-echo "$msg" | grep -q '3 of 7 stages (convert, stats, generate); not run: compare, hummel, calibrate, diagnose' || fail "summary line: $msg"
+grep -q '3 of 7 stages (convert, stats, generate); not run: compare, hummel, calibrate, diagnose' <<<"$msg" || fail "summary line: $msg"
 grep -q 'not run</b>: compare/compare.json is absent' "$out/index.html" || fail "compare not shown as not run"
 grep -q 'href="generated/rocks.shapes.json"' "$out/index.html" || fail "generate no longer linked"
 grep -q 'older than the output of convert' "$out/index.html" || fail "stale stats not flagged"
@@ -142,7 +142,7 @@ grep -q 'href="hummel/report.html"' "$out/index.html" || fail "Hummel report not
 cp "$out/hummel/summary.json" "$tmp/hummel_summary.json"
 sed -i 's/"rocks_after": 187, //' "$out/hummel/summary.json"
 set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
-[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "hummel/summary.json: missing 'rocks_after'" || fail "incomplete Hummel record: $rc $emsg"
+[ "$rc" -eq 2 ] && grep -q "hummel/summary.json: missing 'rocks_after'" <<<"$emsg" || fail "incomplete Hummel record: $rc $emsg"
 cp "$tmp/hummel_summary.json" "$out/hummel/summary.json"
 
 # Calibration and diagnosis cards: the best fit per parameter, chi2/dof, the verdict, the misfits, the
@@ -159,7 +159,7 @@ cat >"$out/diagnose/diagnosis.json" <<'EOT'
 EOT
 echo '<!DOCTYPE html><title>x</title>' >"$out/diagnose/report.html"
 msg=$("$ballast" report-index "$out") || fail "report-index with calibration and diagnosis"
-echo "$msg" | grep -q '6 of 7 stages (convert, stats, generate, hummel, calibrate, diagnose); not run: compare' \
+grep -q '6 of 7 stages (convert, stats, generate, hummel, calibrate, diagnose); not run: compare' <<<"$msg" \
   || fail "summary line: $msg"
 grep -q '2 parameters, 1 determined; χ²/dof 1.13' "$out/index.html" || fail "calibration headline"
 grep -q '<td>young_modulus_Pa</td><td class="num">2.1e+10</td><td class="num">1.8e+10 – 2.5e+10</td><td>yes</td>' "$out/index.html" \
@@ -168,11 +168,11 @@ grep -q 'verdict: concealed effect found (rolling resistance); misfit 4.2 → 1.
 grep -q 'href="diagnose/report.html"' "$out/index.html" || fail "diagnosis report not linked"
 echo '{"best": [1, 2]}' >"$out/calibrate/calibration.json"
 set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
-[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "calibration.json: 'best' is not an object" || fail "bad calibration: $rc $emsg"
+[ "$rc" -eq 2 ] && grep -q "calibration.json: 'best' is not an object" <<<"$emsg" || fail "bad calibration: $rc $emsg"
 echo '{"verdict": "none", "mechanism": null, "misfit_before": 0.5, "misfit_after": 0.5, "report": "/etc/passwd"}' >"$out/diagnose/diagnosis.json"
 rm "$out/calibrate/calibration.json"
 set +e; emsg=$("$ballast" report-index "$out" 2>&1 >/dev/null); rc=$?; set -e
-[ "$rc" -eq 2 ] && printf '%s' "$emsg" | grep -q "diagnosis.json: 'report' must be a path relative to diagnose/" || fail "bad report path: $rc $emsg"
+[ "$rc" -eq 2 ] && grep -q "diagnosis.json: 'report' must be a path relative to diagnose/" <<<"$emsg" || fail "bad report path: $rc $emsg"
 rm -rf "$out/calibrate" "$out/diagnose"
 
 expect_error() {  # expected-code pattern command...
@@ -180,7 +180,7 @@ expect_error() {  # expected-code pattern command...
   set +e; msg=$("$@" 2>&1 >/dev/null); rc=$?; set -e
   [ "$rc" -eq "$code" ] || fail "exit $rc (wanted $code) for: $*"
   [ "$(printf '%s\n' "$msg" | wc -l)" -eq 1 ] || fail "not one line: $msg"
-  printf '%s' "$msg" | grep -q -- "$pattern" || fail "message '$msg' lacks '$pattern'"
+  grep -q -- "$pattern" <<<"$msg" || fail "message '$msg' lacks '$pattern'"
 }
 expect_error 2 "expected one DIR" "$ballast" report-index
 expect_error 2 "expected one DIR" "$ballast" report-index "$out" "$out"

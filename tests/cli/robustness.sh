@@ -16,7 +16,7 @@ expect_exit() {
   set -e
   [ $code -eq "$want_code" ] || fail "exit code $code (expected $want_code) for $*: $msg"
   [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line for $*: $msg"
-  echo "$msg" | grep -qF -- "$want" || fail "expected '$want' in: $msg"
+  grep -qF -- "$want" <<<"$msg" || fail "expected '$want' in: $msg"
 }
 
 cube_off() {
@@ -75,7 +75,7 @@ expect_exit 1 "bad_index.off:16: vertex index 9 out of range" convert bad_index.
 # 1e308 coordinates said "-nan ... collinear".
 printf 'solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1e308 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n' > huge.stl
 expect_bad "huge.stl:5: triangle 0: the x coordinate 1e+308 is beyond" info huge.stl
-echo "$msg" | grep -q nan && fail "huge.stl: the message still says nan: $msg"
+grep -q nan <<<"$msg" && fail "huge.stl: the message still says nan: $msg"
 [ ! -e o_hello/hello.off ] || fail "a failed conversion wrote an .off"
 
 # --- outputs: data loss and partial sets --------------------------------------------------------
@@ -106,7 +106,7 @@ cmp -s cube.off same.off || fail "export onto its input changed the input"
 # A damaged file's 20 MB token was quoted whole in the one-line message (probe-hostile.sh).
 { printf 'OFF\n8 6 0\n'; head -c 20000000 /dev/zero | tr '\0' '7'; printf ' 0 0\n'; } > long_token.off
 set +e; msg=$("$ballast" info long_token.off 2>&1 >/dev/null); set -e
-[ "${#msg}" -lt 1200 ] && echo "$msg" | grep -qF "bytes left out" || fail "a long token's message is ${#msg} bytes: ${msg:0:200}"
+[ "${#msg}" -lt 1200 ] && grep -qF "bytes left out" <<<"$msg" || fail "a long token's message is ${#msg} bytes: ${msg:0:200}"
 # Option values: decimal numbers only, and an empty value is never the default (probe-hostile.sh).
 expect_bad "--angle: expected a finite number in decimal notation, got '0x10'" convert cube.off --angle 0x10 --out o_hex
 expect_bad "--units: expected a value, got ''" stats cube.off --units '' --out o_empty
@@ -133,7 +133,7 @@ msg=$( (trap '' XFSZ; ulimit -f 16; exec "$ballast" stats gen/rocks.shapes.json 
 code=$?
 set -e
 [ $code -eq 2 ] || fail "stats on a full disk: exit code $code: $msg"
-echo "$msg" | grep -q "summary.json" || fail "stats on a full disk: the message does not name the file: $msg"
+grep -q "summary.json" <<<"$msg" || fail "stats on a full disk: the message does not name the file: $msg"
 [ ! -e st/shapes.csv ] || fail "stats on a full disk left shapes.csv without summary.json"
 [ "$(cat st/summary.json)" = "old summary" ] || fail "stats on a full disk changed the old summary"
 [ -z "$(ls -A . | grep 'ballast-stage')" ] || fail "a staging folder was left behind: $(ls -A)"

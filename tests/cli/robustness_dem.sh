@@ -48,7 +48,7 @@ msg=$(timeout 60 "$ballast" simulate ok.toml --out r_pipe --restart pipe.bin 2>&
 code=$?
 set -e
 [ $code -eq 2 ] || fail "restart from a FIFO: exit $code: $msg"
-echo "$msg" | grep -qF "pipe.bin: a FIFO" || fail "restart from a FIFO: $msg"
+grep -qF "pipe.bin: a FIFO" <<<"$msg" || fail "restart from a FIFO: $msg"
 expect_bad "missing.bin: No such file" simulate ok.toml --out r_missing --restart missing.bin
 head -c 100000 /dev/urandom > noise.bin
 expect_bad "not a ballast checkpoint" simulate ok.toml --out r_noise --restart noise.bin
@@ -87,7 +87,7 @@ msg=$(timeout 20 "$ballast" hummel --count 30 --out afile 2>&1 >/dev/null)
 code=$?
 set -e
 [ $code -eq 2 ] || fail "hummel --out afile: exit $code (a timeout, 124, means it filled first): $msg"
-echo "$msg" | grep -qF -- "--out afile: exists and is not a folder" || fail "hummel --out afile: $msg"
+grep -qF -- "--out afile: exists and is not a folder" <<<"$msg" || fail "hummel --out afile: $msg"
 
 # --- options: units, caps and exit codes -------------------------------------------------------
 # hummel --peak-force 30 ran a 30 N test; 1e9kN loaded on and on.

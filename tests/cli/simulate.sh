@@ -3,7 +3,7 @@
 # writes its outputs, restarts bit for bit from a checkpoint, and refuses bad scenes in one line.
 . "$(dirname "$0")/lib/preamble.sh"
 
-"$ballast" simulate --help | grep -q 'usage: ballast simulate' || fail "simulate --help"
+grep -q 'usage: ballast simulate' <<<"$("$ballast" simulate --help)" || fail "simulate --help"
 "$ballast" generate --count 18 --grading 8/11 --seed 3 --out "$tmp/rocks" >/dev/null
 
 write_scene() {  # $1 file, $2 extra text appended to [engine]
@@ -66,7 +66,7 @@ EOT
 }
 write_scene "$tmp/box.toml" ""
 out=$("$ballast" simulate "$tmp/box.toml" --out "$tmp/run")
-echo "$out" | grep -q '18 particles, 3000 steps' || fail "summary line: $out"
+grep -q '18 particles, 3000 steps' <<<"$out" || fail "summary line: $out"
 for f in summary.json probes.csv checkpoint.bin vtk/bodies.pvd vtk/contacts.pvd vtk/walls.vtp; do
   [ -s "$tmp/run/$f" ] || fail "missing $f"
 done

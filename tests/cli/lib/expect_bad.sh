@@ -9,5 +9,5 @@ expect_bad() {
   set -e
   [ $code -eq 2 ] || fail "exit code $code for $*: $msg"
   [ "$(echo "$msg" | wc -l)" -eq 1 ] || fail "more than one line: $msg"
-  echo "$msg" | grep -qF -- "$want" || fail "expected '$want' in: $msg"
+  grep -qF -- "$want" <<<"$msg" || fail "expected '$want' in: $msg"
 }

@@ -173,33 +173,55 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
 // effect the base parameters have absorbed (a stiffer press frame looks like a softer sample) scores
 // low at the baseline, which had moved to absorb it; with b, only the part of Δ the base parameters
 // cannot make counts, and it counts fully. The fixed-base score (b = 0) is kept for comparison.
+// A screening run that fails at the moderate setting is no evidence against the candidate: a baseline
+// fitted at the edge of what its model can run (samples about to pulverise) fails at almost any push.
+// The setting is then moved halfway to the mechanism's null (in its parameter's scale) and run again,
+// up to kScreenRetries times; the step a is then allowed as far as from the first setting (3 · 2^k).
+constexpr int kScreenRetries = 2;
+
 ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, const Candidate& c, const Nuisance& nu,
                     const TaskRunner& runner) {
   ScreenResult s;
   s.candidate = c;
   const PointRecord& bp = b.points[b.best_point];
-  std::vector<double> values = bp.values;
-  values.push_back(c.screen_value);
-  std::vector<EvaluationTask> tasks;
-  for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
-  std::vector<EvaluationResult> res;
-  runner(tasks, res, [](size_t) {});
+  double null_value = c.null_value;
+  for (size_t k = 0; k < base.parameters.size(); ++k)
+    if (!c.null_same_as.empty() && base.parameters[k].key == c.null_same_as) null_value = bp.values[k];
   const size_t n = b.recording_features.size();
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
-  for (const auto& x : res) {
-    if (!x.ok) {
-      s.error = x.error;
-      return s;
+  Eigen::VectorXd d;
+  double setting = c.screen_value, reach = 3.0;
+  for (int attempt = 0;; ++attempt) {
+    std::vector<double> values = bp.values;
+    values.push_back(setting);
+    std::vector<EvaluationTask> tasks;
+    for (auto seed : base.seeds) tasks.push_back({values, seed, false, {}});
+    std::vector<EvaluationResult> res;
+    runner(tasks, res, [](size_t) {});
+    d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+    std::string error;
+    for (const auto& x : res) {
+      if (!x.ok) {
+        error = x.error;
+        break;
+      }
+      for (size_t f = 0; f < n; ++f) d[f] += x.features[f] / double(res.size());
     }
-    for (size_t f = 0; f < n; ++f) d[f] += x.features[f] / double(res.size());
+    if (error.empty()) break;
+    s.failed_settings.push_back(setting);
+    s.error = error;
+    if (attempt == kScreenRetries) return s;
+    setting = c.parameter.log_scale ? std::sqrt(setting * null_value) : 0.5 * (setting + null_value);
+    reach *= 2.0;
   }
+  s.screened_at = setting;
+  s.error.clear();
   for (size_t f = 0; f < n; ++f) d[f] -= bp.mean_features[f];
   const Eigen::VectorXd& wr = nu.white_residual;
   const Eigen::VectorXd wd = nu.whiten(d);
   // Fixed base: the best a alone.
   {
     const double dd = wd.squaredNorm(), dr = wd.dot(wr);
-    const double a = dd > 0 ? std::clamp(dr / dd, 0.0, 3.0) : 0.0;
+    const double a = dd > 0 ? std::clamp(dr / dd, 0.0, reach) : 0.0;
     s.chi2_drop_fixed_base = wr.squaredNorm() - (wr - a * wd).squaredNorm();
     s.step_fixed_base = a;
   }
@@ -209,7 +231,7 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   A << nu.white_jacobian, wd;
   Eigen::VectorXd lo(np + 1), hi(np + 1);
   lo << nu.lo, 0.0;
-  hi << nu.hi, 3.0;
+  hi << nu.hi, reach;
   const double with = stats::box_least_squares(A, wr, lo, hi, x1);
   s.chi2_drop = std::max(0.0, nu.chi2_base_refitted - with);
   s.step = x1[np];
@@ -596,7 +618,9 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
                         {"chi2_drop_fixed_base", s.chi2_drop_fixed_base}, {"step_fixed_base", s.step_fixed_base},
                         {"physics", c.physics},          {"parameter", c.parameter.key},
                         {"screen_value", c.screen_value}};
-    if (!s.ok) e["error"] = s.error;
+    if (s.ok) e["screened_at"] = s.screened_at;
+    if (!s.failed_settings.empty()) e["failed_settings"] = s.failed_settings;
+    if (!s.error.empty()) e["error"] = s.error;
     j["screening"].push_back(e);
   }
   for (size_t k = 0; k < d.refits.size(); ++k) {

@@ -302,6 +302,57 @@ TEST_CASE("diagnosis: a base parameter whose steps fail is taken the other way o
   CHECK(j["base_effect"][1]["held"].get<bool>());
 }
 
+TEST_CASE("diagnosis: a candidate whose screening runs fail is screened again nearer its null, and still found",
+          "[sim][calibrate][diagnose]") {
+  // The press's screening runs fail at m above 0.3 (its setting 1.0 and the first retry, 0.5, fail;
+  // the second, 0.25, runs), as a baseline at the edge of pulverising fails at any strong push. The
+  // press is concealed at 1.5: the weaker screening must still send it to the refit, which names it.
+  const RunnerFactory base_runners = runners();
+  const RunnerFactory failing = [base_runners](const std::string& label, const CalibrationProblem& p) -> TaskRunner {
+    TaskRunner run = base_runners(label, p);
+    if (label != "screen_press") return run;
+    return [run](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results, const std::function<void(size_t)>& done) {
+      run(tasks, results, done);
+      for (size_t i = 0; i < tasks.size(); ++i)
+        if (tasks[i].values.back() > 0.3) results[i].ok = false, results[i].error = "stopped: the sample pulverised";
+    };
+  };
+  int named = 0;
+  for (std::uint64_t seed : {3001u, 3002u, 3003u}) {
+    const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", 1.5}, {"q", 0.0}}, seed);
+    const Diagnosis d = diagnose(p, candidates(), DiagnosisSettings{}, failing);
+    const ScreenResult& press = screening_of(d, "press");
+    REQUIRE(press.ok);
+    CHECK(press.screened_at == Approx(0.25));
+    REQUIRE(press.failed_settings.size() == 2);
+    CHECK(press.failed_settings[0] == Approx(1.0));
+    CHECK(press.failed_settings[1] == Approx(0.5));
+    CHECK(press.chi2_drop > DiagnosisSettings{}.screen_threshold);
+    CHECK(screening_of(d, "decoy").failed_settings.empty());
+    named += d.verdict == "mechanism" && d.mechanism == "press";
+    const nlohmann::json j = to_json(d, p);
+    CHECK(j["screening"][0]["screened_at"].get<double>() == Approx(0.25));
+    CHECK(j["screening"][0]["failed_settings"].size() == 2);
+  }
+  CHECK(named == 3);
+  // A candidate that fails at every setting tried (three) is reported with its error, not refitted.
+  const RunnerFactory always = [base_runners](const std::string& label, const CalibrationProblem& p) -> TaskRunner {
+    TaskRunner run = base_runners(label, p);
+    if (label != "screen_press") return run;
+    return [run](const std::vector<EvaluationTask>& tasks, std::vector<EvaluationResult>& results, const std::function<void(size_t)>& done) {
+      run(tasks, results, done);
+      for (auto& r : results) r.ok = false, r.error = "stopped: the sample pulverised";
+    };
+  };
+  const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", 1.5}, {"q", 0.0}}, 3001);
+  const Diagnosis d = diagnose(p, candidates(), DiagnosisSettings{}, always);
+  const ScreenResult& press = screening_of(d, "press");
+  CHECK_FALSE(press.ok);
+  CHECK(press.failed_settings.size() == 3);
+  CHECK(press.error.find("pulverised") != std::string::npos);
+  for (const auto& [c, r] : d.refits) CHECK(c.name != "press");
+}
+
 TEST_CASE("diagnosis: a baseline whose best fit cannot be run is said to fit at the edge of its model, and the diagnosis goes on",
           "[sim][calibrate][diagnose]") {
   // Runs with a above 2.5 fail on the first pack; the recordings, made at a = 2.7, pull the baseline

@@ -96,16 +96,20 @@ void write_report(const std::string& dir, const nlohmann::json& j, const std::ve
   rows.clear();
   for (const auto& s : j["screening"])
     rows.push_back({report::html_escape(s["candidate"].get<std::string>()), report::html_escape(s.value("physics", "")),
-                    report::html_escape(s.value("parameter", "")), s["ok"].get<bool>() ? num(s["chi2_drop_linear"].get<double>()) : "failed",
+                    report::html_escape(s.value("parameter", "")),
+                    s["ok"].get<bool>() ? num(s["screened_at"].get<double>()) + (s.contains("failed_settings") ? " (weaker: stronger ones failed)" : "")
+                                        : "failed at every setting tried",
+                    s["ok"].get<bool>() ? num(s["chi2_drop_linear"].get<double>()) : "failed",
                     num(s["step"].get<double>()), s["ok"].get<bool>() ? num(s["chi2_drop_fixed_base"].get<double>()) : "-"});
   body << "<h2>Screening at the baseline's best fit</h2>\n<p>The score is the linear drop of &chi;&sup2; a step along the "
           "candidate's effect gives with the base parameters free to move as well (their effect measured by one step "
-          "each); the last column holds them at the baseline's values.</p>\n";
+          "each); the last column holds them at the baseline's values. A setting whose runs fail (a baseline at the edge of "
+          "pulverising fails at a strong push) is moved halfway to the mechanism's null and run again, twice at most.</p>\n";
   if (j.contains("lab_speed"))
     body << "<p>Rate-dependent candidates run on the laboratory's clock: the press at "
          << num(6e4 * j["lab_speed"]["lab_speed_m_s"].get<double>()) << " mm/min ("
          << report::html_escape(j["lab_speed"]["from"].get<std::string>()) << ").</p>\n";
-  body << report::html_table({"candidate", "physics", "parameter", "chi2 drop (linear)", "step", "with base held"}, rows, 3);
+  body << report::html_table({"candidate", "physics", "parameter", "screened at", "chi2 drop (linear)", "step", "with base held"}, rows, 3);
   rows.clear();
   if (j.contains("refits"))
     for (const auto& r : j["refits"]) {
@@ -255,7 +259,9 @@ int run(Args& args) {
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)
     std::printf("screen %-20s chi2 drop %s (base held: %s)%s\n", s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-",
-                s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-", s.ok ? "" : (" (failed: " + s.error + ")").c_str());
+                s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-",
+                s.ok ? (s.failed_settings.empty() ? "" : (" at " + num(s.screened_at) + ", the stronger settings' runs failed").c_str())
+                     : (" (failed at every setting tried: " + s.error + ")").c_str());
   for (const char* model : {"baseline", "answer"})
     if (j["held_out"].contains(model)) {
       const auto& h = j["held_out"][model];

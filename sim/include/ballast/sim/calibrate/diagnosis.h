@@ -51,9 +51,12 @@ CalibrationProblem with_candidate(const CalibrationProblem& base, const Candidat
 struct ScreenResult {
   Candidate candidate;
   bool ok = false;
-  std::string error;
+  std::string error;              // the last failed setting's first error (kept when every setting failed)
+  double screened_at = 0.0;       // the setting whose runs gave Δ: the candidate's screen_value, or a
+                                  // weaker one when that failed (each failure halfway to the null)
+  std::vector<double> failed_settings;  // the settings whose runs failed, in the order tried
   double chi2_drop = 0.0;  // the largest drop a step along Δ could give, the base parameters refitted (linear)
-  double step = 0.0;       // that step, in units of the screening setting's change
+  double step = 0.0;       // that step, in units of the change to screened_at (at most 3 · 2^retries)
   std::vector<double> base_shift;   // the base parameters' steps with it, in units of their unit interval
   double chi2_drop_fixed_base = 0.0, step_fixed_base = 0.0;  // the same with the base parameters held
   std::vector<double> delta;  // Δ per feature

@@ -166,6 +166,15 @@ Nuisance base_jacobian(const CalibrationProblem& base, const CampaignResult& b, 
   return nu;
 }
 
+// The candidate's null setting at a point of the base parameters: null_value, or the base parameter
+// null_same_as there (free) or as fixed (InputError for an unknown key).
+double null_at(const CalibrationProblem& base, const Candidate& c, const std::vector<double>& values) {
+  if (c.null_same_as.empty()) return c.null_value;
+  const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
+  HummelSettings fixed = base.settings;
+  return it != base.parameters.end() ? values[static_cast<size_t>(it - base.parameters.begin())] : hummel_schema(fixed).get(c.null_same_as);
+}
+
 // The screening of one candidate: Δ = its features' seed mean minus the baseline's at the baseline's
 // best fit. Its score is the drop of χ² that a step a·Δ (a in [0, 3]) gives when the base parameters
 // may move too, in the linear model r ≈ J b + a Δ (J: base_jacobian, b within the parameters' box):
@@ -184,9 +193,7 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   ScreenResult s;
   s.candidate = c;
   const PointRecord& bp = b.points[b.best_point];
-  double null_value = c.null_value;
-  for (size_t k = 0; k < base.parameters.size(); ++k)
-    if (!c.null_same_as.empty() && base.parameters[k].key == c.null_same_as) null_value = bp.values[k];
+  const double null_value = null_at(base, c, bp.values);
   const size_t n = b.recording_features.size();
   Eigen::VectorXd d;
   double setting = c.screen_value, reach = 3.0;
@@ -209,8 +216,9 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
     if (error.empty()) break;
     s.failed_settings.push_back(setting);
     s.error = error;
-    if (attempt == kScreenRetries) return s;
-    setting = c.parameter.log_scale ? std::sqrt(setting * null_value) : 0.5 * (setting + null_value);
+    const double weaker = c.parameter.log_scale ? std::sqrt(setting * null_value) : 0.5 * (setting + null_value);
+    if (attempt == kScreenRetries || weaker == setting) return s;  // (a setting at its null: nothing weaker to run)
+    setting = weaker;
     reach *= 2.0;
   }
   s.screened_at = setting;
@@ -405,17 +413,6 @@ std::vector<CurveBand> curve_bands(const CalibrationProblem& p, const std::strin
   }
   return out;
 }
-
-namespace {
-// The candidate's null setting at a point of the base parameters: null_value, or the base parameter
-// null_same_as there (free) or as fixed (InputError for an unknown key).
-double null_at(const CalibrationProblem& base, const Candidate& c, const std::vector<double>& values) {
-  if (c.null_same_as.empty()) return c.null_value;
-  const auto it = std::find_if(base.parameters.begin(), base.parameters.end(), [&](const FreeParameter& q) { return q.key == c.null_same_as; });
-  HummelSettings fixed = base.settings;
-  return it != base.parameters.end() ? values[static_cast<size_t>(it - base.parameters.begin())] : hummel_schema(fixed).get(c.null_same_as);
-}
-}  // namespace
 
 PriorRuns baseline_as_prior(const CalibrationProblem& base, const CampaignResult& baseline, const Candidate& c,
                             const DiagnosisSettings& s, CalibrationProblem& p) {

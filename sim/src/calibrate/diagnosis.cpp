@@ -262,6 +262,14 @@ double chi2_of(const CampaignResult& r) {
 double chi2_per_dof_of(const CampaignResult& r) {
   return r.misfit.contains("total") ? r.misfit["total"]["chi2_per_dof"].get<double>() : std::nan("");
 }
+// The total misfit's p-value (0 without a misfit: nothing ran).
+double p_value_of(const CampaignResult& r) {
+  return r.misfit.contains("total") ? r.misfit["total"]["p_value"].get<double>() : 0.0;
+}
+// A model fits within the noise: total p >= 0.05 and no phase significant (`located`: locate()'s).
+bool fits_within_noise(const CampaignResult& r, const nlohmann::json& located) {
+  return p_value_of(r) >= 0.05 && !any_phase_significant(located);
+}
 
 }  // namespace
 
@@ -475,7 +483,6 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
       m << "; its posterior's mode could not be run (" << d.baseline.mode_failure << "), so its best fit is the run point of lowest chi2";
     d.notes.push_back(m.str());
   }
-  const double base_p = d.baseline.misfit.contains("total") ? d.baseline.misfit["total"]["p_value"].get<double>() : 0.0;
 
   std::vector<size_t> order;
   say("the base parameters' effect at the baseline's best fit");
@@ -498,7 +505,7 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   // in a phase), those above a low floor too (best first), since the linear score understates
   // a mechanism whose effect the base parameters absorbed by moving far (the refit, with real runs,
   // decides).
-  const bool baseline_misses = base_p < 0.05 || any_phase_significant(d.located);
+  const bool baseline_misses = !fits_within_noise(d.baseline, d.located);
   for (size_t i = 0; i < candidates.size(); ++i) {
     const ScreenResult& sr = d.screening[i];
     if (sr.ok && (sr.chi2_drop > s.screen_threshold || (baseline_misses && sr.chi2_drop > s.screen_floor))) order.push_back(i);
@@ -510,8 +517,8 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
   const double chi_base = bbest.ok ? chi2_under(base, d.baseline, bbest.mean_features) : chi2_of(d.baseline);
   double best_drop = 0.0;
   std::optional<size_t> answer;  // its index in d.refits
-  for (size_t i : order) {
-    const Candidate& c = candidates[i];
+  for (size_t n = 0; n < order.size(); ++n) {
+    const Candidate& c = candidates[order[n]];
     say("refit with " + c.name);
     CalibrationProblem p = with_candidate(base, c);
     if (s.refit_from_baseline) {
@@ -551,6 +558,18 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
       best_drop = drop;
       d.mechanism = c.name;
       answer = d.refits.size() - 1;
+      if (s.stop_when_fitted && n + 1 < order.size() && fits_within_noise(r, locate(p, r))) {
+        std::ostringstream m;
+        m.precision(3);
+        m << c.name << "'s refit fits within the noise (p = " << p_value_of(r) << ", no phase significant), so the refits stopped:";
+        for (size_t k = n + 1; k < order.size(); ++k)
+          m << (k == n + 1 ? " " : ", ") << candidates[order[k]].name << " (screening score " << d.screening[order[k]].chi2_drop << ")";
+        m << " not refitted: below this refit's chi2 (" << score.chi2 << " under the baseline's noise) it could lower chi2 by at most that much"
+          << " (--every-refit refits it)";
+        d.notes.push_back(m.str());
+        for (size_t k = n + 1; k < order.size(); ++k) d.not_refitted.push_back(candidates[order[k]].name);
+        break;
+      }
     }
   }
   // What the report shows of the baseline and the answer: the held-out checks and the seed bands.
@@ -576,9 +595,9 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     const double chi_after = d.refit_scores[*answer].chi2;
     const double dof_after = d.baseline.misfit["total"]["dof"].get<double>() - 1.0;
     d.misfit_after_baseline_noise = chi_after / std::max(1.0, dof_after);
-    const double p_after = r.misfit.contains("total") ? r.misfit["total"]["p_value"].get<double>() : 0.0;
+    const double p_after = p_value_of(r);
     if (p_after < 0.05) d.notes.push_back(d.mechanism + " explains part of the misfit; a significant misfit remains (p = " + std::to_string(p_after) + ")");
-  } else if (base_p >= 0.05 && !any_phase_significant(d.located)) {
+  } else if (fits_within_noise(d.baseline, d.located)) {
     d.verdict = "none";
     d.misfit_after = d.misfit_after_baseline_noise = d.misfit_before;
   } else {
@@ -635,6 +654,7 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
     j["refits"].push_back(e);
     if (name == d.mechanism) j["answer"] = e;
   }
+  j["not_refitted"] = d.not_refitted;
   j["refits_from"] = d.refits_from_baseline
                         ? "the baseline: its points (the mechanism at its null setting) in the response surface, its scatter "
                           "between packs as the noise, a smaller design over the box its posterior was trusted in"
@@ -646,7 +666,8 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
       "mechanism off; a refit whose chi2 (under the baseline's noise, at the better of its best fit and its start) is "
       "lower than the baseline's by more than 2.71 (5 % point of the 50:50 "
       "mixture of chi2_0 and chi2_1, the null putting the extra parameter on its bound) names the mechanism if the "
-      "data determine its parameter (95 % interval inside 80 % of its range); otherwise "
+      "data determine its parameter (95 % interval inside 80 % of its range), the largest drop winning, and the refits "
+      "stop once one names its mechanism and fits within the noise (unless --every-refit); otherwise "
       "'none' when the baseline fits (total p >= 0.05 and no phase below 0.05 / phases), else 'unexplained'";
   auto held_json = [](const HeldOut& h) {
     nlohmann::json e = {{"model", h.model},

@@ -5,6 +5,7 @@
 // the diagnosis must name the concealed one, not the other, and say "none" on the controls at about
 // the rate its 5 % threshold allows. The screening with the base parameters refitted must see the
 // press where holding them at the baseline (which absorbed most of it) does not.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -384,4 +385,52 @@ TEST_CASE("diagnosis: a baseline whose best fit cannot be run is said to fit at 
   REQUIRE_NOTHROW(inside = diagnose(problem({{"a", 1.5}, {"b", 1.0}, {"m", 0.0}, {"q", 0.0}}, 3001), candidates(), DiagnosisSettings{}, failing));
   for (const auto& n : inside.notes) CHECK(n.find("fits only at the edge") == std::string::npos);
   CHECK(inside.baseline.infeasible_mass < 0.5);
+}
+
+TEST_CASE("diagnosis: the refits stop once one names its mechanism and fits within the noise, with the same verdict",
+          "[sim][calibrate][diagnose]") {
+  // Every candidate passes the screening (threshold below any score), so both are refitted unless the
+  // first one's refit names its mechanism and fits within the noise.
+  struct Case {
+    std::string truth;
+    double m, q;
+  };
+  const Case cases[] = {{"none", 0, 0}, {"press", 1.5, 0}, {"decoy", 0, 1.5}};
+  int stopped = 0, named_trials = 0;
+  for (const Case& c : cases)
+    for (int k = 0; k < 3; ++k) {
+      const CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}, {"m", c.m}, {"q", c.q}}, 9101 + static_cast<std::uint64_t>(k));
+      Diagnosis d[2];
+      for (int mode = 0; mode < 2; ++mode) {
+        DiagnosisSettings s;
+        s.screen_threshold = -1.0;
+        s.stop_when_fitted = mode == 0;
+        d[mode] = diagnose(p, candidates(), s, runners());
+      }
+      INFO(c.truth << " seed " << k << ": " << d[0].verdict << " " << d[0].mechanism << " / " << d[1].verdict << " "
+                   << d[1].mechanism);
+      CHECK(d[1].refits.size() == 2);  // --every-refit: both
+      CHECK(d[1].not_refitted.empty());
+      CHECK(d[0].verdict == d[1].verdict);
+      CHECK(d[0].mechanism == d[1].mechanism);
+      REQUIRE_FALSE(d[0].refits.empty());
+      const auto& first = d[0].refits.front();
+      const bool first_named = d[0].verdict == "mechanism" && d[0].mechanism == first.first.name;
+      const bool first_fits = first.second.misfit["total"]["p_value"].get<double>() >= 0.05;
+      if (d[0].refits.size() == 1) {
+        // Stopped: only after a named mechanism whose refit fits, the other listed and noted.
+        ++stopped;
+        CHECK(first_named);
+        CHECK(first_fits);
+        REQUIRE(d[0].not_refitted.size() == 1);
+        CHECK(d[0].not_refitted[0] == d[1].refits[1].first.name);
+        CHECK(std::any_of(d[0].notes.begin(), d[0].notes.end(),
+                          [](const std::string& n) { return n.find("so the refits stopped") != std::string::npos; }));
+      } else {
+        CHECK(d[0].not_refitted.empty());
+      }
+      if (c.truth != "none") ++named_trials;
+      if (c.truth == "none") CHECK(d[0].refits.size() == 2);  // nothing named: no stop
+    }
+  CHECK(stopped >= named_trials - 1);  // the concealed mechanism is found and fits in nearly every trial
 }

@@ -153,6 +153,7 @@ int run(Args& args) {
   const long refits = args.integer("refits", 2);
   const auto only = args.value("candidates");
   const bool full_refits = args.flag("full-refits");
+  const bool every_refit = args.flag("every-refit");
   args.finish();
   if (!config) throw CliError("--config calib.toml is required (docs/calibrate.md)");
   if (!out) throw CliError("--out DIR is required");
@@ -233,6 +234,7 @@ int run(Args& args) {
   sim::DiagnosisSettings ds;
   ds.refits = static_cast<int>(refits);
   ds.refit_from_baseline = !full_refits;
+  ds.stop_when_fitted = !every_refit;
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Diagnosis d = sim::diagnose(base, candidates, ds, factory, [&](const std::string& m) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -280,7 +282,7 @@ int run(Args& args) {
 const Command kDiagnose{
     "diagnose", "locate where the calibrated model misses, name the left-out mechanism, refit and show the fit improve",
     "usage: ballast diagnose RECORDING... --config calib.toml --out DIR [--from CALIB_DIR] [--refits N]\n"
-    "                        [--candidates NAME,...] [--full-refits] [--threads N]\n"
+    "                        [--candidates NAME,...] [--full-refits] [--every-refit] [--threads N]\n"
     "       mpirun -np N ballast diagnose ... (rank 0 runs the diagnosis, the other ranks its runs)\n"
     "\n"
     "Calibrates the base model (or replays the runs of --from, a calibrate --out folder), splits its misfit\n"
@@ -291,7 +293,8 @@ const Command kDiagnose{
     "model fits) or 'unexplained' (a significant misfit that no candidate removes). A refit continues the\n"
     "baseline: its runs (the mechanism off) and its scatter between packs are reused and a smaller design\n"
     "covers the baseline's trusted box; --full-refits calibrates each candidate from scratch (about twice\n"
-    "the runs). --candidates screens only those named.\n"
+    "the runs). The refits stop once one names its mechanism and fits within the noise; --every-refit\n"
+    "refits every candidate chosen (up to --refits). --candidates screens only those named.\n"
     "docs/diagnose.md.\n"
     "Writes DIR/diagnosis.json, DIR/report.html, DIR/baseline/ and DIR/refit_<candidate>/ (calibrate's files);\n"
     "each stage's runs are journalled in its folder, so a rerun into DIR continues where it stopped.\n",

@@ -10,7 +10,8 @@
 //             what the base parameters can do, the step kept on the side the mechanism can take
 //   refit     the candidates whose screening drop passes the threshold, or, when the baseline misses
 //             significantly, passes a low floor (at most `refits`, best first), each calibrated with
-//             its parameter free beside the base parameters
+//             its parameter free beside the base parameters; they stop once one names its
+//             mechanism and fits within the noise
 //   verdict   a candidate whose refit lowers χ² at its best fit by more than 2.71 (both under the
 //             baseline's noise; the refit starts at the baseline's best with the mechanism off, so a
 //             nested refit is never worse than the baseline) (the 5 % point of
@@ -76,6 +77,11 @@ struct DiagnosisSettings {
   // The stages of a refit that continues the baseline, points per stage (design, zoom, posterior);
   // 0: 2p, 2p and p + 2 for the refit's p free parameters.
   int refit_design = 0, refit_zoom = 0, refit_posterior = 0;
+  // Stop refitting once a refit names its mechanism and fits within the noise (total p >= 0.05 and
+  // no phase significant, under its own noise): a later candidate, screened lower, could lower chi2
+  // further by at most what that refit leaves, about its degrees of freedom. false: every candidate
+  // chosen by the screening is refitted (up to `refits`).
+  bool stop_when_fitted = true;
 };
 
 // What a refit of candidate c takes over from the baseline (DiagnosisSettings::refit_from_baseline):
@@ -157,6 +163,9 @@ struct Diagnosis {
   };
   std::vector<RefitScore> refit_scores;
   bool refits_from_baseline = true;  // DiagnosisSettings::refit_from_baseline, as run
+  // Candidates the screening chose but not refitted, because an earlier refit already fitted within
+  // the noise (DiagnosisSettings::stop_when_fitted).
+  std::vector<std::string> not_refitted;
   std::string verdict;       // "mechanism", "none" or "unexplained"
   std::string mechanism;     // the named candidate (verdict "mechanism")
   nlohmann::json located;    // phases and features whose misfit is significant at the baseline

@@ -155,6 +155,10 @@ printf '[[parameter]]\nkey = "no_such_key"\nmin = 1\nmax = 2\n' > "$tmp/badkey.t
 expect_bad "not a numeric key" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/badkey.toml" --out "$tmp/keep"
 printf '[[parameter]]\nkey = "rock_kv_N_m3"\nmin = 5\nmax = 2\n' > "$tmp/badrange.toml"
 expect_bad "expected max > min" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/badrange.toml" --out "$tmp/keep"
+printf '[[parameter]]\nkey = "deposit_friction_deg"\nmin = 5\nmax = 20\n' > "$tmp/depkey.toml"
+expect_bad "shapes the deposit" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/depkey.toml" --out "$tmp/keep"
+printf '[[parameter]]\nkey = "rock_kv_N_m3"\nmin = 5e9\nmax = 5e11\nscale = "log"\n' > "$tmp/softkv.toml"
+expect_bad "below deposit_kv_N_m3" calibrate "$tmp/rec/lab_8kN.csv" --config "$tmp/softkv.toml" --out "$tmp/keep"
 [ "$(cat "$tmp/keep/notes.txt")" = precious ] || fail "a refused calibration touched DIR"
 [ "$(ls "$tmp/keep")" = notes.txt ] || fail "a refused calibration wrote into DIR: $(ls "$tmp/keep")"
 test_done

@@ -70,7 +70,7 @@ EvaluationResult result_from_json(const nlohmann::json& j) {
 
 io::ShapeSet pack_for_seed(const CalibrationProblem& p, std::uint64_t seed, const std::string& cache_dir) {
   const std::string file =
-      cache_dir.empty() ? "" : cache_dir + "/pack_" + std::to_string(seed) + "_" + p.pack_fingerprint() + ".shapes.json";
+      cache_dir.empty() ? "" : cache_dir + "/deposit_" + std::to_string(seed) + "_" + p.pack_fingerprint() + ".shapes.json";
   if (!file.empty() && fs::exists(file)) return io::read_shape_set(file);
   HummelSettings s = p.settings;
   s.seed = seed;
@@ -83,7 +83,7 @@ io::ShapeSet pack_for_seed(const CalibrationProblem& p, std::uint64_t seed, cons
     g.seed = seed;
     for (auto& r : generate::generate_rocks(g)) rocks.push_back(std::move(r.shape));
   }
-  HummelPack filled = fill_hummel(rocks, s);
+  HummelPack filled = deposit_hummel(rocks, s);
   if (!file.empty()) {
     fs::create_directories(cache_dir);
     // Atomic (a temporary named by the process, renamed): ranks sharing the folder may fill the same
@@ -125,12 +125,13 @@ class BreakCap final : public RunObserver {
   long cap_, hit_ = 0;
 };
 
-EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& pack, const EvaluationTask& task) {
+EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& deposit, const EvaluationTask& task) {
   EvaluationResult r;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     HummelSettings s = p.settings_at(task.values);
     s.seed = task.seed;
+    const io::ShapeSet pack = settle_hummel(deposit, s).pack;
     const long rocks = static_cast<long>(pack.shapes.size());
     BreakCap cap(p.max_breaks_per_rock > 0.0 ? std::max(1L, std::lround(p.max_breaks_per_rock * double(rocks))) : 0L);
     const HummelResult h = run_hummel_shared(pack, s, {&cap});

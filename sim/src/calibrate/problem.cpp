@@ -64,6 +64,7 @@ std::string CalibrationProblem::pack_fingerprint() const {
   s.peak_forces_N = {1.0};
   nlohmann::json j = {{"settings", hummel_schema(s).echo()}, {"rock_count", rock_count}, {"shapes_file", shapes_file}};
   j["settings"].erase("lab_speed_m_s");  // the pack is filled before any clock matters
+  j["stage"] = "deposit";                  // trimmed, before the last settling (each run settles it)
   return fnv1a_hex(j.dump());
 }
 
@@ -80,6 +81,7 @@ std::string CalibrationProblem::fingerprint() const {
   j["max_breaks_per_rock"] = max_breaks_per_rock;
   for (const auto& p : parameters) j["parameters"].push_back({p.key, p.min, p.max, p.log_scale});
   j["features"] = feature_names();
+  j["packs"] = "each run settles its seed's deposit with its own materials";  // journals of settled packs differ
   return fnv1a_hex(j.dump());
 }
 
@@ -182,6 +184,21 @@ CalibrationProblem read_calibration(const std::string& path, const std::vector<s
     fp.max = t.number("max", 0.0, pe);
     fp.log_scale = t.text("scale", "linear", pe, {"linear", "log"}) == "log";
     if (!(fp.max > fp.min)) t.fail(t.node("max"), "max", "expected max > min");
+    // Every run shares its seed's deposit (pack_for_seed), made with the fixed settings: a key that
+    // shapes the deposit cannot vary between runs.
+    static const std::set<std::string> deposit_keys = {"deposit_friction_deg", "deposit_kv_N_m3", "deposit_damping",
+                                                       "fill_spacing_factor",  "fill_height_m",   "max_fill_rounds",
+                                                       "tube_corner_radius_m", "tube_segments",   "tube_height_m",
+                                                       "sample_height_m",      "rock_density_kg_m3"};
+    if (deposit_keys.count(fp.key))
+      t.fail(t.node("key"), "key", "'" + fp.key + "' shapes the deposit every run of a seed shares; it cannot be a free parameter (set it in [scenario])");
+    if ((fp.key == "rock_kv_N_m3" || fp.key == "steel_kv_N_m3") && fp.min < p.settings.deposit_kv_N_m3) {
+      std::ostringstream cap;
+      cap << p.settings.deposit_kv_N_m3;
+      t.fail(t.node("min"), "min",
+             "below deposit_kv_N_m3 (" + cap.str() +
+                 " N/m^3) the deposit's stiffness would vary with the parameter; expected min >= it, or a lower deposit_kv_N_m3 in [scenario]");
+    }
     if (fp.log_scale && !(fp.min > 0)) t.fail(t.node("min"), "min", "a log-scale parameter needs min > 0");
     // Both bounds must be settings the scenario accepts (set() checks the key's range).
     HummelSettings probe = p.settings;

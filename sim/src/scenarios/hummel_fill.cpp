@@ -46,7 +46,7 @@ ConvexPolyhedron as_stored(const ConvexPolyhedron& p) { return ConvexPolyhedron:
 
 }  // namespace
 
-HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers) {
+HummelPack deposit_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers) {
   validate(s);
   if (rocks.empty()) throw InputError("filling: the shape set is empty");
   const auto t0 = Clock::now();
@@ -123,18 +123,43 @@ HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelS
   const int before_trim = sim.world().dynamic_count();
   const double H = s.sample_height_m;
   sim.world().remove_if([&](const Body& b) { return b.dynamic() && b.x.z() > H; });
-  const std::int64_t deposit_steps = steps;
-  const double deposit_dt = sim.world().dt_s;
-  // The trimmed pack settles once more with the real materials (stiffer, rougher than while filling).
+  HummelPack out;
+  io::ShapeSet& pack = out.pack;
+  pack.provenance = io::make_provenance();
+  pack.provenance["source"] = "ballast hummel filling: the trimmed deposit, before the last settling";
+  pack.provenance["settings"] = to_json(s);
+  int k = 0;
+  for (const Body& b : sim.world().bodies)
+    if (b.dynamic()) {
+      io::ShapeEntry e;
+      e.name = "rock_" + std::to_string(k++);
+      e.shape = as_stored(world_polyhedron(b));
+      pack.shapes.push_back(std::move(e));
+    }
+  out.filling = {{"rounds", rounds},
+                 {"rocks_placed", placed},
+                 {"rocks_before_trim", before_trim},
+                 {"rocks_in_sample", pack.shapes.size()},
+                 {"largest_rock_diameter_m", d_max},
+                 {"placement", "random sequential, no overlap, inside the tube's inscribed circle"},
+                 {"deposit_steps", steps},
+                 {"deposit_dt_s", sim.world().dt_s},
+                 {"deposit_wall_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  return out;
+}
+
+HummelPack settle_hummel(const io::ShapeSet& deposit, const HummelSettings& s, const Observers& observers) {
+  validate(s);
+  if (deposit.shapes.empty()) throw InputError("settling: the deposit holds no rock");
+  const auto t0 = Clock::now();
   World real;
   const Device dev_real = add_device(real, s);
-  for (const Body& b : sim.world().bodies)
-    if (b.dynamic()) real.add(make_body(world_polyhedron(b), dev_real.rock, BodyKind::dynamic, s.rock.density_kg_m3));
+  for (const auto& e : deposit.shapes) real.add(make_body(e.shape, dev_real.rock, BodyKind::dynamic, s.rock.density_kg_m3));
   // Its contacts start with the filling's overlaps; the ledger counts their elastic energy (k_v V² / 2A)
   // from the first step, so the blow-up guard stays on.
   Simulation final_sim(std::move(real), hummel_engine(s, s.deposit_damping));
   for (RunObserver* ob : observers) ob->stage(final_sim, "settle");
-  steps += settle(final_sim, s, 0.05);
+  const std::int64_t steps = settle(final_sim, s, 0.05);
   HummelPack out;
   io::ShapeSet& pack = out.pack;
   pack.provenance = io::make_provenance();
@@ -152,19 +177,24 @@ HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelS
       pack.shapes.push_back(std::move(e));
     }
   const double area = 0.5 * s.tube_segments * s.tube_corner_radius_m * s.tube_corner_radius_m * std::sin(2.0 * M_PI / s.tube_segments);
-  out.filling = {{"rounds", rounds},
-                 {"rocks_placed", placed},
-                 {"rocks_before_trim", before_trim},
-                 {"rocks_in_sample", pack.shapes.size()},
-                 {"largest_rock_diameter_m", d_max},
-                 {"placement", "random sequential, no overlap, inside the tube's inscribed circle"},
+  out.filling = {{"rocks_in_sample", pack.shapes.size()},
                  {"sample_mass_kg", solid * s.rock.density_kg_m3},
-                 {"porosity_below_sample_height", 1.0 - solid / (area * H)},
-                 {"steps", steps},
-                 {"deposit_steps", deposit_steps},
-                 {"deposit_dt_s", deposit_dt},
+                 {"porosity_below_sample_height", 1.0 - solid / (area * s.sample_height_m)},
+                 {"settle_steps", steps},
                  {"dt_s", final_sim.world().dt_s},
-                 {"wall_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
+                 {"settle_wall_s", std::chrono::duration<double>(Clock::now() - t0).count()}};
+  return out;
+}
+
+HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers) {
+  const auto t0 = Clock::now();
+  HummelPack d = deposit_hummel(rocks, s, observers);
+  HummelPack out = settle_hummel(d.pack, s, observers);
+  nlohmann::json f = d.filling;
+  for (const auto& [key, v] : out.filling.items()) f[key] = v;
+  f["steps"] = f["deposit_steps"].get<std::int64_t>() + f["settle_steps"].get<std::int64_t>();
+  f["wall_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  out.filling = std::move(f);
   return out;
 }
 

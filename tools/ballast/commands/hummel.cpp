@@ -39,6 +39,7 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
 
 struct Source {
   std::optional<std::string> shapes, pack_file;
+  bool settle = false;  // the pack is a trimmed deposit (calibrate's packs/deposit_*): settle it first
   long count = 150;
 };
 
@@ -53,6 +54,15 @@ sim::HummelRun fill_and_load(const Source& src, sim::HummelSettings s, std::uint
   if (src.pack_file) {
     pack = io::read_shapes_any(*src.pack_file);
     fill = {{"pack_file", *src.pack_file}, {"rocks_in_sample", pack.shapes.size()}};
+    if (src.settle) {
+      sim::HummelPack settled = sim::settle_hummel(pack, s);
+      pack = std::move(settled.pack);
+      for (const auto& [key, v] : settled.filling.items()) fill[key] = v;
+      fill["pack_files"] = {"pack.shapes.json", "pack.txt"};
+      output::write_hummel_pack(dir, pack);
+      std::printf("%s: settled the deposit's %d rocks with the run's materials (%.1f s); pack in %s/pack.shapes.json\n",
+                  shown.c_str(), fill["rocks_in_sample"].get<int>(), fill["settle_wall_s"].get<double>(), shown.c_str());
+    }
   } else {
     std::vector<ConvexPolyhedron> rocks;
     if (src.shapes) {
@@ -97,6 +107,7 @@ int run(Args& args) {
   Source src;
   src.shapes = args.value("shapes");
   src.pack_file = args.value("pack");
+  src.settle = args.flag("settle");
   const auto peaks = args.value("peak-force");
   const std::string out = args.value_or("out", "");
   const bool seed_given = args.value("seed").has_value();
@@ -118,6 +129,7 @@ int run(Args& args) {
     if (in) outputs.protect({*in});
   if (src.count < 1 || src.count > 100000) throw CliError("--count: expected a number of rocks from 1 to 100000");
   if (src.shapes && src.pack_file) throw CliError("give --shapes (to fill the tube) or --pack (an already filled pack), not both");
+  if (src.settle && !src.pack_file) throw CliError("--settle settles a deposit given by --pack (a calibration's packs/deposit_*.shapes.json)");
   if (config) sim::read_hummel_config(*config, s);
   std::vector<std::uint64_t> seeds{seed_given ? seed : s.seed};
   if (seeds_text) {
@@ -196,6 +208,9 @@ const Command kHummel{
     "  --shapes SET        rocks to fill with (cycled, each randomly rotated); default: generated 22/32 mm\n"
     "  --count N           rocks generated when no --shapes is given (150)\n"
     "  --pack PACK         load an already filled pack (DIR/pack.shapes.json of an earlier run)\n"
+    "  --settle            with --pack: the pack is a trimmed deposit (a calibration's\n"
+    "                      packs/deposit_<seed>_*.shapes.json); settle it with the run's materials first,\n"
+    "                      as the filling does and as each calibration run does\n"
     "  --peak-force LIST   peak forces with their unit, e.g. 30kN,60kN (30kN, the Yade peer script's Fmax)\n"
     "  --speed V           plate speed, m/s (0.2)\n"
     "  --seed S            rocks generated, their order and rotations (1)\n"
@@ -212,6 +227,6 @@ const Command kHummel{
     "per peak DIR/peak_<F>kN/{force_displacement.csv, psd.csv, events.csv, summary.json, vtk/}.\n"
     "Exit code 2: bad input, or a peak the sample cannot reach; 1: the run failed.\n",
     run,
-    {"no-crush", "no-vtk", "speed-check"}};
+    {"no-crush", "no-vtk", "speed-check", "settle"}};
 
 }  // namespace ballast::cli

@@ -46,16 +46,19 @@ EvaluationTask task_from_json(const nlohmann::json& j);
 nlohmann::json to_json(const EvaluationResult& r);
 EvaluationResult result_from_json(const nlohmann::json& j);
 
-// The pack of one seed: filled with the problem's fixed settings (the free parameters as the
-// scenario config gives them), so that every evaluation loads the same packs (common random
-// numbers). `cache_dir` (may be empty) keeps each pack as pack_<seed>_<fingerprint>.shapes.json: read
-// when present, written atomically after a fill (ranks that share the folder share the packs; a rank
-// without it fills the same pack itself).
+// The deposit of one seed: the tube filled and trimmed with the problem's fixed settings
+// (deposit_hummel; the deposit materials, whatever the free parameters), so that every evaluation
+// starts from the same deposits (common random numbers) and settles its own with its own materials,
+// as the recording's sample was settled with the lab's. `cache_dir` (may be empty) keeps each as
+// deposit_<seed>_<fingerprint>.shapes.json: read when present, written atomically after a fill (ranks
+// that share the folder share them; a rank without it fills the same deposit itself).
 io::ShapeSet pack_for_seed(const CalibrationProblem& p, std::uint64_t seed, const std::string& cache_dir);
 
-// Runs the task: loads the pack once to the highest peak, branches the unloading from each lower peak
-// (run_hummel_shared), and measures each recording's features on the curve of its peak. A run that
-// cannot reach a peak, or fails, returns ok = false with the reason (never throws for those).
-EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& pack, const EvaluationTask& task);
+// Runs the task: settles the seed's deposit with the task's materials (settle_hummel: the pack a
+// Hummel test of those settings loads, bit for bit), loads it once to the highest peak, branches the
+// unloading from each lower peak (run_hummel_shared), and measures each recording's features on the
+// curve of its peak. A run that cannot reach a peak, or fails, returns ok = false with the reason
+// (never throws for those). `steps` counts the loading's steps, not the settling's.
+EvaluationResult evaluate(const CalibrationProblem& p, const io::ShapeSet& deposit, const EvaluationTask& task);
 
 }  // namespace ballast::sim

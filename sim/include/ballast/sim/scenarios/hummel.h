@@ -94,8 +94,16 @@ struct HummelPack {
 };
 
 // Fills the tube with `rocks` (cycled as needed; each with a uniform random rotation from s.seed),
-// deposits, trims and settles.
+// deposits, trims and settles: settle_hummel(deposit_hummel(rocks, s).pack, s).
 HummelPack fill_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers = {});
+// The filling up to the trim: placement in rounds and deposition with the deposit materials
+// (deposit_friction_deg, k_v at most deposit_kv_N_m3, no mechanism), then every rock whose centroid is
+// above the sample height removed. What the pack becomes depends on the materials only from here on.
+HummelPack deposit_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers = {});
+// The last settling of a trimmed deposit with s's rock and steel materials (stiffer, rougher than
+// while filling): the pack a test loads. Deterministic: the same deposit and settings give the same
+// pack bit for bit, whether the deposit is in memory or read back from its .shapes.json.
+HummelPack settle_hummel(const io::ShapeSet& deposit, const HummelSettings& s, const Observers& observers = {});
 
 struct HummelPeakResult {
   double peak_target_N = 0.0;

@@ -34,15 +34,6 @@ foreach(script ${CLI_TESTS})
   set_tests_properties(cli.${name} PROPERTIES LABELS e2e SKIP_RETURN_CODE ${BALLAST_TEST_SKIP_CODE}
                                              ENVIRONMENT "BALLAST_TEST_SKIP_CODE=${BALLAST_TEST_SKIP_CODE}")
 endforeach()
-# ctest -j starts the costliest tests first: from CTestCostData.txt once a build folder has run them, from
-# COST on a fresh clone (CI). The two long end-to-end tests (seconds on this 2-core machine) then run beside
-# the unit tests instead of after them.
-if(TEST cli.diagnose)
-  set_tests_properties(cli.diagnose PROPERTIES COST 700)
-endif()
-if(TEST cli.calibrate)
-  set_tests_properties(cli.calibrate PROPERTIES COST 380)
-endif()
 
 # The DEM engine's tests (tests/sim/), one executable.
 file(GLOB_RECURSE SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)

@@ -103,6 +103,7 @@ expect_bad "bad.toml:3: hummel.plate_sped: unknown key" hummel --config "$tmp/ba
 expect_bad "do not fit the tube" hummel --shapes "$tmp/big/rocks.shapes.json" --out "$tmp/b2"
 [ ! -e "$tmp/b2/summary.json" ] || fail "output written for rocks that do not fit"
 expect_bad "--peak-force" hummel --peak-force 30kN,abc --out "$tmp/b3"
+expect_bad "--settle settles a deposit given by --pack" hummel --settle --out "$tmp/b6"
 # One thin layer of very soft rocks (k_v 1e6 N/m^3: a whole rock's volume of overlap carries about
 # 10 N): the plate meets the base long before 30 kN.
 printf '[hummel]\nrock_kv_N_m3 = 1e6\nmax_fill_rounds = 1\nfill_height_m = 0.02\n' > "$tmp/soft.toml"

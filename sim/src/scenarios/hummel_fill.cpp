@@ -44,6 +44,26 @@ std::int64_t settle(Simulation& sim, const HummelSettings& s, double min_s) {
 // faces), so that loading the saved pack again repeats a run bit for bit.
 ConvexPolyhedron as_stored(const ConvexPolyhedron& p) { return ConvexPolyhedron::from_mesh(p.vertices(), p.faces()); }
 
+// The rocks of `w` as a pack (each as_stored), with its provenance; `solid` (if given) gets their volume
+// before the round-off.
+io::ShapeSet stored_pack(const World& w, const HummelSettings& s, const std::string& source, double* solid = nullptr) {
+  io::ShapeSet pack;
+  pack.provenance = io::make_provenance();
+  pack.provenance["source"] = source;
+  pack.provenance["settings"] = to_json(s);
+  int k = 0;
+  for (const Body& b : w.bodies)
+    if (b.dynamic()) {
+      io::ShapeEntry e;
+      e.name = "rock_" + std::to_string(k++);
+      e.shape = world_polyhedron(b);
+      if (solid) *solid += e.shape.volume();
+      e.shape = as_stored(e.shape);
+      pack.shapes.push_back(std::move(e));
+    }
+  return pack;
+}
+
 }  // namespace
 
 HummelPack deposit_hummel(const std::vector<ConvexPolyhedron>& rocks, const HummelSettings& s, const Observers& observers) {
@@ -125,17 +145,7 @@ HummelPack deposit_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humm
   sim.world().remove_if([&](const Body& b) { return b.dynamic() && b.x.z() > H; });
   HummelPack out;
   io::ShapeSet& pack = out.pack;
-  pack.provenance = io::make_provenance();
-  pack.provenance["source"] = "ballast hummel filling: the trimmed deposit, before the last settling";
-  pack.provenance["settings"] = to_json(s);
-  int k = 0;
-  for (const Body& b : sim.world().bodies)
-    if (b.dynamic()) {
-      io::ShapeEntry e;
-      e.name = "rock_" + std::to_string(k++);
-      e.shape = as_stored(world_polyhedron(b));
-      pack.shapes.push_back(std::move(e));
-    }
+  pack = stored_pack(sim.world(), s, "ballast hummel filling: the trimmed deposit, before the last settling");
   out.filling = {{"rounds", rounds},
                  {"rocks_placed", placed},
                  {"rocks_before_trim", before_trim},
@@ -162,20 +172,8 @@ HummelPack settle_hummel(const io::ShapeSet& deposit, const HummelSettings& s, c
   const std::int64_t steps = settle(final_sim, s, 0.05);
   HummelPack out;
   io::ShapeSet& pack = out.pack;
-  pack.provenance = io::make_provenance();
-  pack.provenance["source"] = "ballast hummel filling";
-  pack.provenance["settings"] = to_json(s);
-  int k = 0;
   double solid = 0.0;
-  for (const Body& b : final_sim.world().bodies)
-    if (b.dynamic()) {
-      io::ShapeEntry e;
-      e.name = "rock_" + std::to_string(k++);
-      e.shape = world_polyhedron(b);
-      solid += e.shape.volume();
-      e.shape = as_stored(e.shape);
-      pack.shapes.push_back(std::move(e));
-    }
+  pack = stored_pack(final_sim.world(), s, "ballast hummel filling", &solid);
   const double area = 0.5 * s.tube_segments * s.tube_corner_radius_m * s.tube_corner_radius_m * std::sin(2.0 * M_PI / s.tube_segments);
   out.filling = {{"rocks_in_sample", pack.shapes.size()},
                  {"sample_mass_kg", solid * s.rock.density_kg_m3},

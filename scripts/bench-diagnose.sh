@@ -12,7 +12,9 @@
 #   filling them).
 # A mechanism's parameter that needs a switch gets it from SWITCH, TOML lines added to the hidden truth
 # (e.g. SWITCH='normal_law = "elastoplastic"' with KEY unloading_stiffness_ratio); the candidates'
-# parameters that need none are frame_stiffness_N_m and rock_steel_friction_deg. PSD=1 (default device
+# parameters that need none are frame_stiffness_N_m and rock_steel_friction_deg; on the default device a
+# SWITCH choosing crush_criterion = "weibull" or "mohr-coulomb" drops f0 from the truth (those laws
+# have their own strengths: DEVICE=default SWITCH='crush_criterion = "weibull"' ... weibull_m 2). PSD=1 (default device
 # only): each recording also carries its sieve analysis after the test (make-recording --psd), whose
 # sieves become features of the calibration and the diagnosis.
 set -euo pipefail
@@ -39,7 +41,13 @@ if [ "$device" = small ]; then
 else
   . "$root/scripts/lib/three_parameters.sh"
   {
-    printf '[hummel]\nrock_kv_N_m3 = %s\nf0_Pa_m = %s\nrock_friction_deg = %s\n' $truth_kv $truth_f0 $truth_phi
+    printf '[hummel]\nrock_kv_N_m3 = %s\nrock_friction_deg = %s\n' $truth_kv $truth_phi
+    # f0 belongs to the seed's strength law and those built on it; "weibull" and "mohr-coulomb" have
+    # their own strength parameters (docs/mechanisms.md), so a SWITCH choosing them drops it.
+    case "$switch" in
+      *'crush_criterion = "weibull"'* | *'crush_criterion = "mohr-coulomb"'*) ;;
+      *) printf 'f0_Pa_m = %s\n' $truth_f0 ;;
+    esac
     [ -z "$switch" ] || printf '%s\n' "$switch"
     printf '%s = %s\n' "$key" "$value"
   } > "$out/truth.toml"

@@ -242,6 +242,12 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   hi << nu.hi, reach;
   const double with = stats::box_least_squares(A, wr, lo, hi, x1);
   s.chi2_drop = std::max(0.0, nu.chi2_base_refitted - with);
+  // Its visibility: what the base parameters, within their box, leave of the effect itself.
+  {
+    Eigen::VectorXd xb;
+    s.effect_chi2 = wd.squaredNorm();
+    s.distinct_chi2 = np > 0 ? std::min(s.effect_chi2, stats::box_least_squares(nu.white_jacobian, wd, nu.lo, nu.hi, xb)) : s.effect_chi2;
+  }
   s.step = x1[np];
   s.base_shift.assign(x1.data(), x1.data() + np);
   s.delta.assign(d.data(), d.data() + n);
@@ -585,6 +591,24 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     d.held_out_answer = held_out_checks(base, d.baseline, c.name, p, r, runners("heldout_" + c.name, p));
     for (auto& b : curve_bands(p, c.name, r.points[r.best_point].values, runners("band_" + c.name, p))) d.bands.push_back(b);
   }
+  {
+    // The candidates these recordings cannot show at their screening setting: what a "none" cannot rule out.
+    std::ostringstream list;
+    list.precision(2);
+    int hidden = 0;
+    for (const auto& sr : d.screening)
+      if (sr.ok && sr.distinct_chi2 < s.screen_threshold)
+        list << (hidden++ ? ", " : " ") << sr.candidate.name << " at " << sr.candidate.parameter.key << " = " << sr.screened_at << " ("
+             << sr.distinct_chi2 << " of its " << sr.effect_chi2 << ")";
+    if (hidden) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "hidden by the base parameters at their screening setting (the chi2 a mechanism of that strength alone would leave once "
+           "the base parameters absorbed what they can, of the chi2 it moves the curve by, under the screening threshold "
+        << s.screen_threshold << "):" << list.str() << "; these recordings cannot tell such a mechanism from the base model";
+      d.notes.push_back(m.str());
+    }
+  }
   if (answer) {
     d.verdict = "mechanism";
     // After: the answer's own misfit, under the noise measured at its best fit (as the baseline's
@@ -632,6 +656,7 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
                         {"chi2_drop_linear", s.chi2_drop}, {"step", s.step},
                         {"base_shift_unit", s.base_shift},
                         {"chi2_drop_fixed_base", s.chi2_drop_fixed_base}, {"step_fixed_base", s.step_fixed_base},
+                        {"effect_chi2", s.effect_chi2}, {"distinct_chi2", s.distinct_chi2},
                         {"physics", c.physics},          {"parameter", c.parameter.key},
                         {"screen_value", c.screen_value}};
     if (s.ok) e["screened_at"] = s.screened_at;

@@ -39,7 +39,8 @@ std::vector<double> simulate(const std::map<std::string, double>& v, std::uint64
   auto normal = [&] { return std::sqrt(-2 * std::log(1 - rng.uniform())) * std::cos(2 * M_PI * rng.uniform()); };
   std::vector<double> y;
   for (int r = 0; r < kRecordings; ++r) {
-    const auto one = response(get("a"), get("b"), get("m") * press_scale[static_cast<size_t>(r)], get("q"));
+    // "g" (the mimic candidate of one test below) does exactly what a higher a does.
+    const auto one = response(get("a") + 0.3 * get("g"), get("b"), get("m") * press_scale[static_cast<size_t>(r)], get("q"));
     const double common = 0.08 * normal();
     for (int f = 0; f < kFeatures; ++f) y.push_back(one[f] + common + 0.05 * normal());
   }
@@ -433,4 +434,44 @@ TEST_CASE("diagnosis: the refits stop once one names its mechanism and fits with
       if (c.truth == "none") CHECK(d[0].refits.size() == 2);  // nothing named: no stop
     }
   CHECK(stopped >= named_trials - 1);  // the concealed mechanism is found and fits in nearly every trial
+}
+
+TEST_CASE("diagnosis: a candidate whose effect the base parameters make is said to be hidden at its screening setting, others not",
+          "[sim][calibrate][diagnose]") {
+  // "mimic" moves the curve as a higher a does: concealed, the baseline absorbs it whole, and no
+  // recording of this test can tell it from the base model. The decoy has an effect of its own; the
+  // press is mostly what a lower a does, plus a part of its own.
+  auto with_mimic = candidates();
+  with_mimic.push_back({"mimic", "what a higher a does", {}, {"g", 0.0, 2.0, false}, 1.0, 0.0, ""});
+  const DiagnosisSettings settings;
+  int nones = 0;
+  for (std::uint64_t seed : {5001u, 5002u, 5003u}) {
+    const Diagnosis d = diagnose(problem({{"a", 2.0}, {"b", 1.0}, {"g", 1.0}}, seed), with_mimic, settings, runners());
+    const ScreenResult &mimic = screening_of(d, "mimic"), &decoy = screening_of(d, "decoy"), &press = screening_of(d, "press");
+    INFO("seed " << seed << ": effect / beyond the base: mimic " << mimic.effect_chi2 << " / " << mimic.distinct_chi2 << ", decoy "
+                 << decoy.effect_chi2 << " / " << decoy.distinct_chi2 << ", press " << press.effect_chi2 << " / " << press.distinct_chi2);
+    // Each moves the curve plainly at its setting: the mimic is not hidden for want of an effect.
+    for (const ScreenResult* x : {&mimic, &decoy, &press}) {
+      CHECK(x->effect_chi2 > 10 * settings.screen_threshold);
+      CHECK(x->distinct_chi2 <= x->effect_chi2);
+    }
+    // The base parameters make nearly all of the mimic's effect (the quadratic term of a is left), a
+    // part of the press's, little of the decoy's.
+    CHECK(mimic.distinct_chi2 < 0.05 * mimic.effect_chi2);
+    CHECK(mimic.distinct_chi2 < settings.screen_threshold);
+    CHECK(decoy.distinct_chi2 > 0.3 * decoy.effect_chi2);
+    CHECK(press.distinct_chi2 < 0.9 * press.effect_chi2);
+    CHECK(press.distinct_chi2 > settings.screen_threshold);
+    // The verdict never names the mimic (these recordings are a control for the other two, whose
+    // false alarms the first test bounds); it says which candidates they hide, and only those.
+    CHECK(d.mechanism != "mimic");
+    nones += d.verdict == "none";
+    std::string note;
+    for (const auto& n : d.notes)
+      if (n.find("hidden by the base parameters") != std::string::npos) note = n;
+    CHECK(note.find("mimic") != std::string::npos);
+    CHECK(note.find("decoy") == std::string::npos);
+    CHECK(note.find("press") == std::string::npos);
+  }
+  CHECK(nones >= 2);
 }

@@ -60,6 +60,13 @@ struct ScreenResult {
   double step = 0.0;       // that step, in units of the change to screened_at (at most 3 · 2^retries)
   std::vector<double> base_shift;   // the base parameters' steps with it, in units of their unit interval
   double chi2_drop_fixed_base = 0.0, step_fixed_base = 0.0;  // the same with the base parameters held
+  // How visible the candidate is in these recordings at the setting screened (linear): effect_chi2 =
+  // |L⁻¹Δ|², how far in χ² its setting moves the seed mean; distinct_chi2 = min over b in the box of
+  // |L⁻¹(Δ − J b)|², the part of that the base parameters cannot make. Recordings made with the
+  // mechanism at that setting and nothing else would score distinct_chi2 after the base parameters
+  // absorbed what they can; below the screening threshold such a mechanism is hidden by them at that
+  // strength. Δ carries the runs' own chaos (another crushing sequence), so both are upper bounds.
+  double effect_chi2 = 0.0, distinct_chi2 = 0.0;
   std::vector<double> delta;  // Δ per feature
 };
 

@@ -196,6 +196,7 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   const double null_value = null_at(base, c, bp.values);
   const size_t n = b.recording_features.size();
   Eigen::VectorXd d;
+  std::vector<Eigen::VectorXd> per_seed;  // Δ on each seed (against the baseline's run on that seed)
   double setting = c.screen_value, reach = 3.0;
   for (int attempt = 0;; ++attempt) {
     std::vector<double> values = bp.values;
@@ -213,7 +214,17 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
       }
       for (size_t f = 0; f < n; ++f) d[f] += x.features[f] / double(res.size());
     }
-    if (error.empty()) break;
+    if (error.empty()) {
+      per_seed.clear();
+      for (size_t i = 0; i < res.size(); ++i)
+        for (size_t k = 0; k < bp.seeds.size(); ++k)
+          if (bp.seeds[k] == tasks[i].seed && bp.runs[k].ok && bp.runs[k].features.size() == n) {
+            Eigen::VectorXd e(static_cast<Eigen::Index>(n));
+            for (size_t f = 0; f < n; ++f) e[static_cast<Eigen::Index>(f)] = res[i].features[f] - bp.runs[k].features[f];
+            per_seed.push_back(e);
+          }
+      break;
+    }
     s.failed_settings.push_back(setting);
     s.error = error;
     const double weaker = c.parameter.log_scale ? std::sqrt(setting * null_value) : 0.5 * (setting + null_value);
@@ -242,11 +253,27 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
   hi << nu.hi, reach;
   const double with = stats::box_least_squares(A, wr, lo, hi, x1);
   s.chi2_drop = std::max(0.0, nu.chi2_base_refitted - with);
-  // Its visibility: what the base parameters, within their box, leave of the effect itself.
+  // Its visibility: what the base parameters, within their box, leave of the effect itself; and how
+  // much of that the runs' chaos would give by itself: the spread of Δ between seeds, outside the
+  // span of the base parameters' effects, as the error of its seed mean (unbiased for two seeds or more).
   {
     Eigen::VectorXd xb;
     s.effect_chi2 = wd.squaredNorm();
     s.distinct_chi2 = np > 0 ? std::min(s.effect_chi2, stats::box_least_squares(nu.white_jacobian, wd, nu.lo, nu.hi, xb)) : s.effect_chi2;
+    const size_t m = per_seed.size();
+    if (m >= 2) {
+      const Eigen::MatrixXd Q = np > 0 ? Eigen::MatrixXd(nu.white_jacobian.householderQr().householderQ() *
+                                                         Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), np))
+                                       : Eigen::MatrixXd(static_cast<Eigen::Index>(n), 0);
+      Eigen::VectorXd mean = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+      for (const auto& e : per_seed) mean += e / double(m);
+      double ss = 0.0;
+      for (const auto& e : per_seed) {
+        const Eigen::VectorXd w = nu.whiten(e - mean);
+        ss += (w - Q * (Q.transpose() * w)).squaredNorm();
+      }
+      s.distinct_chaos_chi2 = std::min(s.distinct_chi2, ss / double(m * (m - 1)));
+    }
   }
   s.step = x1[np];
   s.base_shift.assign(x1.data(), x1.data() + np);
@@ -597,14 +624,18 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     list.precision(2);
     int hidden = 0;
     for (const auto& sr : d.screening)
-      if (sr.ok && sr.distinct_chi2 < s.screen_threshold)
+      if (sr.ok && sr.distinct_chi2 - sr.distinct_chaos_chi2 < s.screen_threshold) {
         list << (hidden++ ? ", " : " ") << sr.candidate.name << " at " << sr.candidate.parameter.key << " = " << sr.screened_at << " ("
-             << sr.distinct_chi2 << " of its " << sr.effect_chi2 << ")";
+             << sr.distinct_chi2 << " of its " << sr.effect_chi2;
+        if (sr.distinct_chaos_chi2 > 0) list << ", of which the runs' chaos " << sr.distinct_chaos_chi2;
+        list << ")";
+      }
     if (hidden) {
       std::ostringstream m;
       m.precision(3);
       m << "hidden by the base parameters at their screening setting (the chi2 a mechanism of that strength alone would leave once "
-           "the base parameters absorbed what they can, of the chi2 it moves the curve by, under the screening threshold "
+           "the base parameters absorbed what they can, of the chi2 it moves the curve by; less the share the runs' own chaos "
+           "gives, it is under the screening threshold "
         << s.screen_threshold << "):" << list.str() << "; these recordings cannot tell such a mechanism from the base model";
       d.notes.push_back(m.str());
     }
@@ -657,6 +688,7 @@ nlohmann::json to_json(const Diagnosis& d, const CalibrationProblem& base) {
                         {"base_shift_unit", s.base_shift},
                         {"chi2_drop_fixed_base", s.chi2_drop_fixed_base}, {"step_fixed_base", s.step_fixed_base},
                         {"effect_chi2", s.effect_chi2}, {"distinct_chi2", s.distinct_chi2},
+                        {"distinct_chaos_chi2", s.distinct_chaos_chi2},
                         {"physics", c.physics},          {"parameter", c.parameter.key},
                         {"screen_value", c.screen_value}};
     if (s.ok) e["screened_at"] = s.screened_at;

@@ -44,6 +44,12 @@ std::vector<double> simulate(const std::map<std::string, double>& v, std::uint64
     const double common = 0.08 * normal();
     for (int f = 0; f < kFeatures; ++f) y.push_back(one[f] + common + 0.05 * normal());
   }
+  // "z" (the scrambler of one test below) has no effect on average: it adds noise of its own to each
+  // run, as another crushing sequence does, from a stream the other parameters do not touch.
+  if (const double z = get("z"); z > 0) {
+    stats::SplitMix other(seed * 104729 + 11);
+    for (double& x : y) x += z * 0.1 * std::sqrt(-2 * std::log(1 - other.uniform())) * std::cos(2 * M_PI * other.uniform());
+  }
   return y;
 }
 
@@ -474,4 +480,42 @@ TEST_CASE("diagnosis: a candidate whose effect the base parameters make is said 
     CHECK(note.find("press") == std::string::npos);
   }
   CHECK(nones >= 2);
+}
+
+TEST_CASE("diagnosis: the screening's chaos share is what a candidate of noise alone gives, and nothing for a steady effect",
+          "[sim][calibrate][diagnose]") {
+  // The scrambler moves each run by noise of its own (a different crushing sequence) and the seed mean
+  // by nothing on average: what it leaves beyond the base parameters is chaos, and the chaos share
+  // must account for it on average over independent sets of packing seeds. The decoy's effect is the
+  // same on every seed: no chaos.
+  std::vector<Candidate> cs = {candidates()[1], {"scrambler", "noise of its own", {}, {"z", 0.0, 2.0, false}, 1.0, 0.0, ""}};
+  const DiagnosisSettings settings;
+  double distinct = 0.0, chaos = 0.0;
+  int hidden = 0;
+  const int trials = 8;
+  for (int k = 0; k < trials; ++k) {
+    CalibrationProblem p = problem({{"a", 2.0}, {"b", 1.0}}, 6001 + static_cast<std::uint64_t>(k));
+    const std::uint64_t s0 = 100 + 10 * static_cast<std::uint64_t>(k);
+    p.seeds = {s0, s0 + 1, s0 + 2, s0 + 3};  // four seeds, none of the scatter packs'
+    const Diagnosis d = diagnose(p, cs, settings, runners());
+    const ScreenResult &decoy = screening_of(d, "decoy"), &scrambler = screening_of(d, "scrambler");
+    INFO("trial " << k << ": scrambler " << scrambler.distinct_chi2 << " beyond the base, chaos " << scrambler.distinct_chaos_chi2
+                  << "; decoy " << decoy.distinct_chi2 << ", chaos " << decoy.distinct_chaos_chi2);
+    CHECK(decoy.distinct_chaos_chi2 < 1e-9 * decoy.distinct_chi2);
+    CHECK(decoy.distinct_chi2 > settings.screen_threshold);
+    CHECK(scrambler.distinct_chaos_chi2 <= scrambler.distinct_chi2);
+    distinct += scrambler.distinct_chi2 / trials;
+    chaos += scrambler.distinct_chaos_chi2 / trials;
+    for (const auto& n : d.notes)
+      if (n.find("hidden by the base parameters") != std::string::npos) {
+        CHECK(n.find("decoy") == std::string::npos);
+        hidden += n.find("scrambler") != std::string::npos;
+      }
+  }
+  INFO("scrambler on average: " << distinct << " beyond the base, of which chaos " << chaos << "; noted hidden in " << hidden << " of " << trials);
+  // Chaos is most of what the scrambler leaves (the share is capped at the whole), and its χ² beyond
+  // the base is large enough that ignoring the chaos would call it visible.
+  CHECK(distinct > 2 * settings.screen_threshold);
+  CHECK(chaos > 0.5 * distinct);
+  CHECK(hidden >= trials / 2);
 }

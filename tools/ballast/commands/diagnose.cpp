@@ -102,21 +102,23 @@ void write_report(const std::string& dir, const nlohmann::json& j, const std::ve
                     s["ok"].get<bool>() ? num(s["chi2_drop_linear"].get<double>()) : "failed",
                     num(s["step"].get<double>()), s["ok"].get<bool>() ? num(s["chi2_drop_fixed_base"].get<double>()) : "-",
                     s["ok"].get<bool>() ? num(s["effect_chi2"].get<double>()) : "-",
-                    s["ok"].get<bool>() ? num(s["distinct_chi2"].get<double>()) : "-"});
+                    s["ok"].get<bool>() ? num(s["distinct_chi2"].get<double>()) : "-",
+                    s["ok"].get<bool>() ? num(s["distinct_chaos_chi2"].get<double>()) : "-"});
   body << "<h2>Screening at the baseline's best fit</h2>\n<p>The score is the linear drop of &chi;&sup2; a step along the "
           "candidate's effect gives with the base parameters free to move as well (their effect measured by one step "
-          "each); the last column holds them at the baseline's values. A setting whose runs fail (a baseline at the edge of "
-          "pulverising fails at a strong push) is moved halfway to the mechanism's null and run again, twice at most. "
-          "The last two columns say how visible each candidate is in these recordings: how far its setting moves the curve, "
-          "in &chi;&sup2;, and the part of that the base parameters cannot make. Where that part is under the screening "
-          "threshold, a mechanism of that strength would be hidden by the base parameters: a verdict of none cannot rule it "
-          "out.</p>\n";
+          "each); the column after the step holds them at the baseline's values. A setting whose runs fail (a baseline at "
+          "the edge of pulverising fails at a strong push) is moved halfway to the mechanism's null and run again, twice at "
+          "most. The last three columns say how visible each candidate is in these recordings: how far its setting moves the "
+          "curve, in &chi;&sup2;; the part of that the base parameters cannot make; and the share of that part the runs' own "
+          "chaos gives (another rock breaks first), from the spread of the effect between the packing seeds. Where the part "
+          "less its chaos is under the screening threshold, a mechanism of that strength would be hidden by the base "
+          "parameters: a verdict of none cannot rule it out.</p>\n";
   if (j.contains("lab_speed"))
     body << "<p>Rate-dependent candidates run on the laboratory's clock: the press at "
          << num(6e4 * j["lab_speed"]["lab_speed_m_s"].get<double>()) << " mm/min ("
          << report::html_escape(j["lab_speed"]["from"].get<std::string>()) << ").</p>\n";
   body << report::html_table({"candidate", "physics", "parameter", "screened at", "chi2 drop (linear)", "step", "with base held",
-                              "its effect (chi2)", "beyond the base (chi2)"},
+                              "its effect (chi2)", "beyond the base (chi2)", "of which chaos (chi2)"},
                              rows, 3);
   rows.clear();
   if (j.contains("refits"))
@@ -268,9 +270,10 @@ int run(Args& args) {
   write_report(dir, j, band_plots(d, base));
   io::write_file_atomically(dir + "/diagnosis.json", [&](std::ostream& o) { o << j.dump(2) << "\n"; });
   for (const auto& s : d.screening)
-    std::printf("screen %-20s chi2 drop %s (base held: %s; its effect %s, beyond the base %s)%s\n", s.candidate.name.c_str(),
-                s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-",
+    std::printf("screen %-20s chi2 drop %s (base held: %s; its effect %s, beyond the base %s, of which chaos %s)%s\n",
+                s.candidate.name.c_str(), s.ok ? num(s.chi2_drop).c_str() : "-", s.ok ? num(s.chi2_drop_fixed_base).c_str() : "-",
                 s.ok ? num(s.effect_chi2).c_str() : "-", s.ok ? num(s.distinct_chi2).c_str() : "-",
+                s.ok ? num(s.distinct_chaos_chi2).c_str() : "-",
                 s.ok ? (s.failed_settings.empty() ? "" : (" at " + num(s.screened_at) + ", the stronger settings' runs failed").c_str())
                      : (" (failed at every setting tried: " + s.error + ")").c_str());
   for (const char* model : {"baseline", "answer"})

@@ -64,9 +64,11 @@ struct ScreenResult {
   // |L⁻¹Δ|², how far in χ² its setting moves the seed mean; distinct_chi2 = min over b in the box of
   // |L⁻¹(Δ − J b)|², the part of that the base parameters cannot make. Recordings made with the
   // mechanism at that setting and nothing else would score distinct_chi2 after the base parameters
-  // absorbed what they can; below the screening threshold such a mechanism is hidden by them at that
-  // strength. Δ carries the runs' own chaos (another crushing sequence), so both are upper bounds.
-  double effect_chi2 = 0.0, distinct_chi2 = 0.0;
+  // absorbed what they can. Δ carries the runs' own chaos (another rock breaks first, another crushing
+  // sequence follows): distinct_chaos_chi2 is the share of distinct_chi2 that chaos alone gives, from
+  // the spread of Δ between the seeds (0 with one seed). Where distinct_chi2 less that share is under
+  // the screening threshold, a mechanism of that strength is hidden by the base parameters.
+  double effect_chi2 = 0.0, distinct_chi2 = 0.0, distinct_chaos_chi2 = 0.0;
   std::vector<double> delta;  // Δ per feature
 };
 

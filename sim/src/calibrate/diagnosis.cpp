@@ -619,12 +619,14 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
     for (auto& b : curve_bands(p, c.name, r.points[r.best_point].values, runners("band_" + c.name, p))) d.bands.push_back(b);
   }
   {
-    // The candidates these recordings cannot show at their screening setting: what a "none" cannot rule out.
+    // The candidates these recordings cannot show at their screening setting: what a "none" cannot rule
+    // out. One whose screening score passed the threshold is left out: the recordings showed it
+    // (stronger than its setting).
     std::ostringstream list;
     list.precision(2);
     int hidden = 0;
     for (const auto& sr : d.screening)
-      if (sr.ok && sr.distinct_chi2 - sr.distinct_chaos_chi2 < s.screen_threshold) {
+      if (sr.ok && sr.distinct_chi2 - sr.distinct_chaos_chi2 < s.screen_threshold && !(sr.chi2_drop > s.screen_threshold)) {
         list << (hidden++ ? ", " : " ") << sr.candidate.name << " at " << sr.candidate.parameter.key << " = " << sr.screened_at << " ("
              << sr.distinct_chi2 << " of its " << sr.effect_chi2;
         if (sr.distinct_chaos_chi2 > 0) list << ", of which the runs' chaos " << sr.distinct_chaos_chi2;
@@ -636,7 +638,8 @@ Diagnosis diagnose(const CalibrationProblem& base, const std::vector<Candidate>&
       m << "hidden by the base parameters at their screening setting (the chi2 a mechanism of that strength alone would leave once "
            "the base parameters absorbed what they can, of the chi2 it moves the curve by; less the share the runs' own chaos "
            "gives, it is under the screening threshold "
-        << s.screen_threshold << "):" << list.str() << "; these recordings cannot tell such a mechanism from the base model";
+        << s.screen_threshold << "):" << list.str()
+        << "; these recordings cannot tell a mechanism of that strength from the base model (a stronger one they may)";
       d.notes.push_back(m.str());
     }
   }

@@ -262,9 +262,15 @@ ScreenResult screen(const CalibrationProblem& base, const CampaignResult& b, con
     s.distinct_chi2 = np > 0 ? std::min(s.effect_chi2, stats::box_least_squares(nu.white_jacobian, wd, nu.lo, nu.hi, xb)) : s.effect_chi2;
     const size_t m = per_seed.size();
     if (m >= 2) {
-      const Eigen::MatrixXd Q = np > 0 ? Eigen::MatrixXd(nu.white_jacobian.householderQr().householderQ() *
-                                                         Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), np))
-                                       : Eigen::MatrixXd(static_cast<Eigen::Index>(n), 0);
+      // An orthonormal basis of the base parameters' effects (a held parameter's column is zero: left out).
+      std::vector<Eigen::Index> cols;
+      for (Eigen::Index j = 0; j < np; ++j)
+        if (nu.white_jacobian.col(j).squaredNorm() > 0.0) cols.push_back(j);
+      Eigen::MatrixXd J(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(cols.size()));
+      for (size_t j = 0; j < cols.size(); ++j) J.col(static_cast<Eigen::Index>(j)) = nu.white_jacobian.col(cols[j]);
+      const Eigen::MatrixXd Q = J.cols() > 0 ? Eigen::MatrixXd(J.householderQr().householderQ() *
+                                                               Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), J.cols()))
+                                             : Eigen::MatrixXd(static_cast<Eigen::Index>(n), 0);
       Eigen::VectorXd mean = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
       for (const auto& e : per_seed) mean += e / double(m);
       double ss = 0.0;

@@ -9,7 +9,9 @@ whose features differ from the ones before (recordings to the same peak share th
   - the mean chi2 per feature of each pack left out and scored against the others' mean and shrunk
     covariance (x (1 + 1/(n-1))), for several intensities: about 1 when the covariance is right,
   - per feature the sd between packs and the robust 1.4826 x median absolute deviation (mm): a ratio
-    well above 1 is a heavy tail,
+    well above 1 is a heavy tail; and the recording's value against the packs' (z in their sd, and how
+    many packs lie below it): where the scatter point is at the recordings' truth (a calibration in a
+    tiny box around it), whether the recordings' packs are typical ones,
   - per kind of feature (load_0.5, max, ...) over the recordings, the mean squared residual of the
     recordings against the best fit's seed mean, over the scatter variance alone and over the total
     diagonal noise the calibration uses (1.5 scatter + sensor + surface): about 1 and below 1 when
@@ -82,7 +84,8 @@ def main():
         sys.exit("usage: scatter-check.py DIR (a calibration folder with journal.jsonl and calibration.json)")
     d = sys.argv[1]
     try:
-        names = [f["name"] for f in json.load(open(d + "/calibration.json"))["noise"]["features"]]
+        features = json.load(open(d + "/calibration.json"))["noise"]["features"]
+        names = [f["name"] for f in features]
         runs = collections.defaultdict(dict)
         for line in open(d + "/journal.jsonl"):
             j = json.loads(line)
@@ -113,10 +116,14 @@ def main():
             med = sorted(v)[len(v) // 2] if len(v) % 2 else sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1]) / 2
             dev = sorted(abs(a - med) for a in v)
             mad = dev[len(dev) // 2] if len(dev) % 2 else (dev[len(dev) // 2 - 1] + dev[len(dev) // 2]) / 2
-            sd = math.sqrt(sum((a - sum(v) / len(v)) ** 2 for a in v) / (len(v) - 1))
-            print("  %-18s sd %7.3f mm  1.4826 MAD %7.3f mm  max %7.3f mm" % (names[i], 1e3 * sd, 1e3 * 1.4826 * mad, 1e3 * max(v)))
+            mean = sum(v) / len(v)
+            sd = math.sqrt(sum((a - mean) ** 2 for a in v) / (len(v) - 1))
+            rec = features[i]["recording"]
+            print("  %-18s sd %7.3f mm  1.4826 MAD %7.3f mm  max %7.3f mm   recording %7.3f mm, packs' mean %7.3f mm, z %+5.2f, %d of %d packs below"
+                  % (names[i], 1e3 * sd, 1e3 * 1.4826 * mad, 1e3 * max(v), 1e3 * rec, 1e3 * mean, (rec - mean) / sd if sd > 0 else 0.0,
+                     sum(a < rec for a in v), len(v)))
 
-    residuals(json.load(open(d + "/calibration.json"))["noise"]["features"])
+    residuals(features)
 
 
 def residuals(features):

@@ -144,12 +144,11 @@ HummelPack deposit_hummel(const std::vector<ConvexPolyhedron>& rocks, const Humm
   const double H = s.sample_height_m;
   sim.world().remove_if([&](const Body& b) { return b.dynamic() && b.x.z() > H; });
   HummelPack out;
-  io::ShapeSet& pack = out.pack;
-  pack = stored_pack(sim.world(), s, "ballast hummel filling: the trimmed deposit, before the last settling");
+  out.pack = stored_pack(sim.world(), s, "ballast hummel filling: the trimmed deposit, before the last settling");
   out.filling = {{"rounds", rounds},
                  {"rocks_placed", placed},
                  {"rocks_before_trim", before_trim},
-                 {"rocks_in_sample", pack.shapes.size()},
+                 {"rocks_in_sample", out.pack.shapes.size()},
                  {"largest_rock_diameter_m", d_max},
                  {"placement", "random sequential, no overlap, inside the tube's inscribed circle"},
                  {"deposit_steps", steps},
@@ -171,11 +170,10 @@ HummelPack settle_hummel(const io::ShapeSet& deposit, const HummelSettings& s, c
   for (RunObserver* ob : observers) ob->stage(final_sim, "settle");
   const std::int64_t steps = settle(final_sim, s, 0.05);
   HummelPack out;
-  io::ShapeSet& pack = out.pack;
   double solid = 0.0;
-  pack = stored_pack(final_sim.world(), s, "ballast hummel filling", &solid);
+  out.pack = stored_pack(final_sim.world(), s, "ballast hummel filling", &solid);
   const double area = 0.5 * s.tube_segments * s.tube_corner_radius_m * s.tube_corner_radius_m * std::sin(2.0 * M_PI / s.tube_segments);
-  out.filling = {{"rocks_in_sample", pack.shapes.size()},
+  out.filling = {{"rocks_in_sample", out.pack.shapes.size()},
                  {"sample_mass_kg", solid * s.rock.density_kg_m3},
                  {"porosity_below_sample_height", 1.0 - solid / (area * s.sample_height_m)},
                  {"settle_steps", steps},
